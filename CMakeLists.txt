@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.21)
+project(embevo VERSION 0.1.0 DESCRIPTION "Embodied evolution of the learning ability" LANGUAGES CXX)
+
+include(GNUInstallDirs)
+
+# Tests, examples and install rules default to ON only when embevo is the top-level project, so that
+# add_subdirectory and FetchContent users get the library target alone.
+option(EMBEVO_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(EMBEVO_BUILD_EXAMPLES "Build the example programs (the survival task)" ${PROJECT_IS_TOP_LEVEL})
+option(EMBEVO_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" OFF)
+option(EMBEVO_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+option(EMBEVO_SANITIZE "Build the project's own targets with AddressSanitizer and UBSan" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+
+# The public, header-only target. It carries no warning flags or sanitizers: those are the project's own.
+add_library(embevo INTERFACE)
+add_library(embevo::embevo ALIAS embevo)
+target_include_directories(embevo INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(embevo INTERFACE cxx_std_20)
+target_link_libraries(embevo INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+if(EMBEVO_BUILD_TESTS OR EMBEVO_BUILD_EXAMPLES OR EMBEVO_BUILD_BENCHMARKS)
+  include(cmake/embevo_settings.cmake)
+endif()
+
+if(EMBEVO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(EMBEVO_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(EMBEVO_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+if(EMBEVO_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(EMBEVO_CONFIG_DIR ${CMAKE_INSTALL_DATADIR}/cmake/embevo)
+  install(TARGETS embevo EXPORT embevoTargets)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT embevoTargets NAMESPACE embevo:: DESTINATION ${EMBEVO_CONFIG_DIR})
+  configure_package_config_file(cmake/embevoConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/embevoConfig.cmake INSTALL_DESTINATION ${EMBEVO_CONFIG_DIR})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/embevoConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${PROJECT_BINARY_DIR}/embevoConfig.cmake ${PROJECT_BINARY_DIR}/embevoConfigVersion.cmake
+    DESTINATION ${EMBEVO_CONFIG_DIR})
+endif()

@@ -1,0 +1,41 @@
+// The state a learning module sees (Section 3.3): a continuous part normalized to [0, 1]^D, a discrete
+// selector that picks a separate set of tiles and potentials (the mating module's s1, face or tail LED), or
+// one of a few discrete "special" states (the three not-visible states). Shared by the tile coder and the RBF
+// potential so the two always describe the same state.
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+namespace embevo {
+
+template <std::size_t D>
+struct FeatureState {
+  static constexpr std::size_t dimensions = D;
+
+  std::array<double, D> x{};  // continuous inputs in [0, 1]; used only when special < 0
+  int selector = 0;           // which tile set / potential grid, 0 .. selectors-1
+  int special = -1;           // -1: continuous state; k >= 0: special state k (x and selector ignored)
+
+  [[nodiscard]] constexpr bool is_special() const noexcept { return special >= 0; }
+
+  static constexpr FeatureState continuous(const std::array<double, D>& values, int selector_value = 0) noexcept {
+    return FeatureState{values, selector_value, -1};
+  }
+  static constexpr FeatureState special_state(int k) noexcept { return FeatureState{{}, 0, k}; }
+};
+
+// The indices of the non-zero binary features of one state (I_s in Algorithm 3): one tile per tiling for a
+// continuous state, a single feature for a special state. Fixed capacity, no allocation.
+template <std::size_t MaxActive>
+struct ActiveFeatures {
+  std::array<int, MaxActive> index{};
+  int count = 0;
+
+  [[nodiscard]] constexpr const int* begin() const noexcept { return index.data(); }
+  [[nodiscard]] constexpr const int* end() const noexcept { return index.data() + count; }
+  [[nodiscard]] constexpr int size() const noexcept { return count; }
+  [[nodiscard]] constexpr int operator[](int i) const noexcept { return index[static_cast<std::size_t>(i)]; }
+};
+
+}  // namespace embevo

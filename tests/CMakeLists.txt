@@ -1,0 +1,55 @@
+find_package(Catch2 2.13 REQUIRED)
+
+# One Catch2 main for every test executable, compiled once.
+add_library(embevo_catch_main STATIC main.cpp)
+target_link_libraries(embevo_catch_main PUBLIC Catch2::Catch2 embevo::embevo embevo_settings)
+target_include_directories(embevo_catch_main PUBLIC ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Tests mirror the headers: tests/<concern>/<component>.cpp tests include/embevo/<concern>/<component>.hpp
+# (and tests/survival/... the survival example's headers). Each file is its own executable and ctest test.
+file(GLOB_RECURSE EMBEVO_TEST_SOURCES CONFIGURE_DEPENDS
+  RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
+list(FILTER EMBEVO_TEST_SOURCES EXCLUDE REGEX "^(packaging|support)/")
+foreach(source IN LISTS EMBEVO_TEST_SOURCES)
+  string(REGEX REPLACE "\\.cpp$" "" name ${source})
+  string(REPLACE "/" "_" name "test_${name}")
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE embevo_catch_main)
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+# Every public header compiles on its own (it carries its own includes), and two translation units that
+# include all of them link together (no missing inline, no ODR violation).
+file(GLOB_RECURSE EMBEVO_PUBLIC_HEADERS CONFIGURE_DEPENDS
+  RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/embevo/*.hpp)
+set(header_sources "")
+foreach(header IN LISTS EMBEVO_PUBLIC_HEADERS)
+  string(MAKE_C_IDENTIFIER ${header} id)
+  set(generated ${CMAKE_CURRENT_BINARY_DIR}/headers_alone/${id}.cpp)
+  file(CONFIGURE OUTPUT ${generated} CONTENT "#include <${header}>\n#include <${header}>\n")
+  list(APPEND header_sources ${generated})
+endforeach()
+add_executable(test_headers_alone ${header_sources} support/headers_main.cpp support/headers_second_tu.cpp)
+target_link_libraries(test_headers_alone PRIVATE embevo::embevo embevo_settings)
+add_test(NAME test_headers_alone COMMAND test_headers_alone)
+
+# The three ways a downstream project consumes embevo: find_package after install, add_subdirectory and
+# FetchContent (from this source tree, nothing downloaded).
+set(consumer_dir ${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer)
+set(pkg_dir ${CMAKE_CURRENT_BINARY_DIR}/packaging)
+add_test(NAME packaging_install
+  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${pkg_dir}/prefix)
+add_test(NAME packaging_find_package COMMAND ${CMAKE_CTEST_COMMAND}
+  --build-and-test ${consumer_dir} ${pkg_dir}/find_package --build-generator ${CMAKE_GENERATOR}
+  --build-options -DEMBEVO_CONSUME=find_package -DCMAKE_PREFIX_PATH=${pkg_dir}/prefix
+  --test-command consumer)
+add_test(NAME packaging_add_subdirectory COMMAND ${CMAKE_CTEST_COMMAND}
+  --build-and-test ${consumer_dir} ${pkg_dir}/add_subdirectory --build-generator ${CMAKE_GENERATOR}
+  --build-options -DEMBEVO_CONSUME=add_subdirectory -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  --test-command consumer)
+add_test(NAME packaging_fetchcontent COMMAND ${CMAKE_CTEST_COMMAND}
+  --build-and-test ${consumer_dir} ${pkg_dir}/fetchcontent --build-generator ${CMAKE_GENERATOR}
+  --build-options -DEMBEVO_CONSUME=fetchcontent -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  --test-command consumer)
+set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
+set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)

@@ -1,0 +1,1 @@
+#include <embevo/embevo.hpp>
