@@ -81,8 +81,9 @@ inline std::string format_double(double x) {
 template <RandomEngine64 G>
 double draw_gene(const InitDistribution& init, G& rng) noexcept {
   if (const auto* gaussian = std::get_if<GaussianInit>(&init)) return normal(rng, gaussian->mean, gaussian->stddev);
-  const auto& uniform = std::get<UniformInit>(init);
-  return uniform_real(rng, uniform.lo, uniform.hi);
+  const auto* uniform = std::get_if<UniformInit>(&init);
+  assert(uniform != nullptr);
+  return uniform_real(rng, uniform->lo, uniform->hi);
 }
 
 }  // namespace detail
