@@ -1,0 +1,526 @@
+// The embodied-evolution scheduler: N_sub robots, each hosting a subpopulation of N_va virtual agents that
+// take turns controlling it by time-sharing, with the paper's distributed selection (potential offspring from
+// reproductive matings, random selection from the offspring list O) or the centralized baseline.
+//
+// Paper: Elfwing, Uchibe, Doya & Christensen (2011).
+//  - Algorithm 1 (Appendix A), run in every robot:
+//      line 1        initial genotypes G at random                      -> constructor
+//      lines 3-7     Theta <- 0 (World::begin_lifetime), O <- [], A_n <- true, E_n <- E_init -> start_generation()
+//      lines 8-11    for i = 1..N_ts, the live agents in random order, T_ts steps each      -> next_time_sharing()
+//      line 12       Controller(): the World's step; E_n <- min(E_n + dE, E_max) (UpdateEnergy, Algorithm 2
+//                    line 13; the cap is kept here)                                          -> run_step()
+//      lines 13-15   ExistGen(G_rec) & ReprodCond(E_n, E_max) -> O += GenOps(G_n, G_rec)  -> run_step()
+//      lines 16-18   E_n < 0 -> A_n <- false, stop this agent's evaluation                  -> run_step()
+//      lines 19-21   G <- min(N_va, |O|) offspring drawn from O without replacement, the rest random
+//                                                                                            -> embodied_turnover()
+//  - Section 2.1: asynchronous; every robot turns over its own generation as soon as all its agents have
+//    survived a full lifetime (N_ts x T_ts steps) or died. The mating scheme is asymmetric: each side of a
+//    mating applies ReprodCond() for itself and only ever adds offspring to its own O.
+//  - Section 3.5: the constants N_va = 20, N_ts = 3, T_ts = 400, E_init = 400, E_max = 500, 400 generations.
+//  - Section 3.6: centralized selection: no O; when every agent of every robot has been evaluated, fitness =
+//    number of reproductive matings, embevo::centralized_selection over all N_sub x N_va genotypes, and the new
+//    population is placed into the robots in its (random) order; all robots start the next generation together.
+//
+// Modelling decisions (see docs/embodied_evolution.md):
+//  - Generations are counted from 0. A robot that has completed config.generations generations keeps running
+//    (embodied selection) until every robot has, so the arena keeps N_sub active robots; its later generations
+//    are neither reported to the observer nor counted.
+//  - Centralized selection: a robot whose agents are all done is idle (slot.agent == nullptr) until every
+//    robot is done; the world decides what an idle body does (the survival world: it stands still). Agents die
+//    at E < 0 as in Algorithm 1; a dead agent's fitness is what it reached before dying.
+//  - An agent cannot reproduce in the step it dies under Eq. 11 (E < 0 gives p_mate = 0), but the order of
+//    Algorithm 1 is kept for any other ReprodCond(): lines 13-15 come before lines 16-18.
+//  - A mating is counted for the agent controlling robot r when the world reports a partner robot that is
+//    controlled in the same step; G_rec is the partner's controlling agent's genotype, read before any robot
+//    turns over in that step.
+#pragma once
+
+#include <embevo/evolution/centralized_selection.hpp>
+#include <embevo/evolution/genetic_operators.hpp>
+#include <embevo/evolution/genotype.hpp>
+#include <embevo/evolution/observer.hpp>
+#include <embevo/evolution/reproduction_condition.hpp>
+#include <embevo/evolution/world.hpp>
+#include <embevo/random/distributions.hpp>
+#include <embevo/random/xoshiro256.hpp>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace embevo {
+
+enum class SelectionScheme {
+  embodied,     // the paper's scheme: offspring list O per robot, asynchronous turnover (Section 2.1)
+  centralized,  // the baseline of Section 3.6: elitism + tournaments over the whole population
+};
+
+struct EmbodiedEvolutionConfig {
+  int num_virtual_agents = 20;    // N_va, virtual agents per robot
+  int num_time_sharings = 3;      // N_ts, time-sharings per agent and generation
+  int time_sharing_steps = 400;   // T_ts, steps per time-sharing
+  double initial_energy = 400.0;  // E_init
+  double max_energy = 500.0;      // E_max
+  int generations = 400;          // the termination condition of Algorithm 1 line 2
+  SelectionScheme selection = SelectionScheme::embodied;
+  GeneticOperatorConfig genetic_operators{};  // GenOps() (also used by the centralized scheme)
+  CentralizedSelectionConfig centralized{};   // used only when selection == centralized
+};
+
+// The seed index of the global random stream (initial genotypes and centralized selection); robot r's stream
+// is derive_seed(seed, r). Far outside any robot index.
+inline constexpr std::uint64_t evolution_global_stream_index = std::uint64_t{1} << 32;
+
+namespace detail {
+
+inline void check_config(const EmbodiedEvolutionConfig& c, int num_robots, int genes) {
+  const auto require_positive = [](int value, const char* field) {
+    if (value < 1) {
+      throw std::invalid_argument(std::string("EmbodiedEvolutionConfig.") + field + " must be >= 1 (got " +
+                                  std::to_string(value) + ")");
+    }
+  };
+  require_positive(c.num_virtual_agents, "num_virtual_agents");
+  require_positive(c.num_time_sharings, "num_time_sharings");
+  require_positive(c.time_sharing_steps, "time_sharing_steps");
+  require_positive(c.generations, "generations");
+  if (!(std::isfinite(c.max_energy) && c.max_energy > 0.0)) {
+    throw std::invalid_argument("EmbodiedEvolutionConfig.max_energy must be finite and > 0 (got " +
+                                format_double(c.max_energy) + ")");
+  }
+  if (!(std::isfinite(c.initial_energy) && c.initial_energy >= 0.0 && c.initial_energy <= c.max_energy)) {
+    throw std::invalid_argument("EmbodiedEvolutionConfig.initial_energy must be in [0, max_energy = " +
+                                format_double(c.max_energy) + "] (got " + format_double(c.initial_energy) + ")");
+  }
+  if (c.selection != SelectionScheme::embodied && c.selection != SelectionScheme::centralized) {
+    throw std::invalid_argument("EmbodiedEvolutionConfig.selection must be embodied or centralized");
+  }
+  if (num_robots < 1) {
+    throw std::invalid_argument("EmbodiedEvolution: the world's num_robots() must be >= 1 (got " +
+                                std::to_string(num_robots) + ")");
+  }
+  if (genes < 1) {
+    throw std::invalid_argument("EmbodiedEvolution: the genotype layout must have at least one gene");
+  }
+  if (c.selection == SelectionScheme::centralized) validate(c.centralized, num_robots * c.num_virtual_agents);
+}
+
+}  // namespace detail
+
+template <EmbodiedWorld World, class Reproduction = EnergyProportionalReproduction, class Observer = NullObserver>
+  requires ReproductionCondition<Reproduction> && EvolutionObserver<Observer>
+class EmbodiedEvolution {
+ public:
+  using Agent = typename World::Agent;
+  using Slot = RobotSlot<Agent>;
+
+  // Draws the initial genotypes (Algorithm 1 line 1) from the global stream, allocates N_sub x N_va agents
+  // with world.make_agent() (robot-major: robot 0's agents 0..N_va-1 first) and starts generation 0 in every
+  // robot. The world must outlive the scheduler. Throws std::invalid_argument for an invalid configuration.
+  EmbodiedEvolution(World& world, GenotypeLayout layout, EmbodiedEvolutionConfig config, std::uint64_t seed,
+                    Reproduction reproduction = {}, Observer observer = {})
+      : world_(&world),
+        layout_(std::move(layout)),
+        config_(config),
+        ops_(config.genetic_operators),
+        reproduction_(std::move(reproduction)),
+        observer_(std::move(observer)),
+        num_robots_(static_cast<int>(world.num_robots())),
+        global_rng_(derive_seed(seed, evolution_global_stream_index)) {
+    detail::check_config(config_, num_robots_, layout_.size());
+    const int n_va = config_.num_virtual_agents;
+    const auto total = static_cast<std::size_t>(num_robots_) * static_cast<std::size_t>(n_va);
+
+    genotypes_.reserve(total);
+    for (std::size_t i = 0; i < total; ++i) genotypes_.push_back(layout_.random(global_rng_));
+    agents_.reserve(total);
+    for (std::size_t i = 0; i < total; ++i) agents_.push_back(world_->make_agent());
+    energy_.assign(total, config_.initial_energy);
+    alive_.assign(total, 1);
+    stats_.assign(total, AgentStats{});
+    order_.assign(total, 0);
+    fitness_.assign(total, 0.0);
+    final_genotypes_.resize(total);
+
+    robots_.resize(static_cast<std::size_t>(num_robots_));
+    offspring_.resize(static_cast<std::size_t>(num_robots_));
+    slots_.resize(static_cast<std::size_t>(num_robots_));
+    for (int r = 0; r < num_robots_; ++r) {
+      robot(r).rng = Rng(derive_seed(seed, static_cast<std::uint64_t>(r)));
+      if (config_.selection == SelectionScheme::embodied) {
+        offspring_[static_cast<std::size_t>(r)].reserve(static_cast<std::size_t>(4 * n_va));
+      }
+      start_generation(r);
+    }
+  }
+
+  EmbodiedEvolution(const EmbodiedEvolution&) = delete;
+  EmbodiedEvolution& operator=(const EmbodiedEvolution&) = delete;
+  EmbodiedEvolution(EmbodiedEvolution&&) = default;  // the world is referred to, never owned
+  EmbodiedEvolution& operator=(EmbodiedEvolution&&) = default;
+
+  // One step of every robot (Algorithm 1 lines 12-18 in each robot), then the time-sharing bookkeeping
+  // (lines 8-11) and, for robots whose agents are all done, the end of the generation (lines 19-21).
+  void run_step() {
+    const double e_max = config_.max_energy;
+
+    // Every robot acts under its current agent (robots act simultaneously).
+    for (int r = 0; r < num_robots_; ++r) {
+      Slot& slot = slots_[static_cast<std::size_t>(r)];
+      const int n = robot(r).current;
+      if (n >= 0) {
+        const std::size_t i = flat(r, n);
+        slot.agent = &agents_[i];
+        slot.genotype = &genotypes_[i];
+        slot.energy = energy_[i];
+        slot.first_step = robot(r).first_step;
+      } else {
+        slot.agent = nullptr;
+        slot.genotype = nullptr;
+        slot.energy = 0.0;
+        slot.first_step = false;
+      }
+      slot.max_energy = e_max;
+      slot.outcome = StepOutcome{};
+    }
+    world_->step(std::span<Slot>(slots_));
+    ++world_steps_;
+
+    // UpdateEnergy, reproduction and death. No genotype changes here, so every G_rec read below is the
+    // genotype that controlled the partner robot during this step.
+    for (int r = 0; r < num_robots_; ++r) {
+      const Slot& slot = slots_[static_cast<std::size_t>(r)];
+      if (slot.agent == nullptr) continue;
+      RobotState& rs = robot(r);
+      const std::size_t i = flat(r, rs.current);
+      const StepOutcome& out = slot.outcome;
+      assert(std::isfinite(out.energy_delta));
+      assert(out.mating_partner >= -1 && out.mating_partner < num_robots_ && out.mating_partner != r);
+
+      ++agent_steps_;
+      AgentStats& st = stats_[i];
+      ++st.steps_lived;
+      st.task_events += out.task_events;
+      st.reward_sum += out.reward;
+
+      double& energy = energy_[i];
+      energy = std::min(energy + out.energy_delta, e_max);  // Algorithm 2 line 13
+
+      if (out.mating_partner >= 0) {  // ExistGen(G_rec), Algorithm 1 line 13
+        const Genotype* received = slots_[static_cast<std::size_t>(out.mating_partner)].genotype;
+        assert(received != nullptr && "a world reported a mating with an idle robot");
+        if (received != nullptr) {
+          ++st.matings;
+          if (reproduction_(energy, e_max, rs.rng)) {  // ReprodCond(), line 13
+            ++st.reproductive_matings;
+            if (config_.selection == SelectionScheme::embodied) append_offspring(r, genotypes_[i], *received);
+          }
+        }
+      }
+
+      if (energy < 0.0) alive_[i] = 0;  // lines 16-17
+    }
+
+    // Time-sharing bookkeeping, only for the robots that acted in this step.
+    for (int r = 0; r < num_robots_; ++r) {
+      if (slots_[static_cast<std::size_t>(r)].agent == nullptr) continue;
+      RobotState& rs = robot(r);
+      rs.first_step = false;
+      --rs.steps_left;
+      if (rs.steps_left == 0 || alive_[flat(r, rs.current)] == 0) next_time_sharing(r);  // line 18: break
+    }
+    if (config_.selection == SelectionScheme::centralized && all_robots_waiting()) centralized_turnover();
+  }
+
+  // True when every robot has completed config().generations generations.
+  [[nodiscard]] bool finished() const noexcept { return completed_generations_ >= config_.generations; }
+
+  // Runs to termination.
+  void run() {
+    while (!finished()) run_step();
+  }
+
+  // Runs to termination, calling progress(completed_generations, agent_steps) each time every robot has
+  // completed one more generation.
+  template <class Progress>
+  void run(Progress&& progress) {
+    int reported = completed_generations_;
+    while (!finished()) {
+      run_step();
+      if (completed_generations_ != reported) {
+        reported = completed_generations_;
+        progress(std::min(reported, config_.generations), agent_steps_);
+      }
+    }
+  }
+
+  [[nodiscard]] int num_robots() const noexcept { return num_robots_; }
+  [[nodiscard]] const EmbodiedEvolutionConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const GenotypeLayout& layout() const noexcept { return layout_; }
+  [[nodiscard]] const GeneticOperators& genetic_operators() const noexcept { return ops_; }
+
+  // Generations robot r has completed (the index of its current generation).
+  [[nodiscard]] int generation(int r) const noexcept { return robot(r).generation; }
+  // Generations every robot has completed (the minimum over the robots).
+  [[nodiscard]] int completed_generations() const noexcept { return completed_generations_; }
+
+  // Robot-steps executed under an agent (idle robots not counted), and calls of World::step.
+  [[nodiscard]] std::int64_t agent_steps() const noexcept { return agent_steps_; }
+  [[nodiscard]] std::int64_t world_steps() const noexcept { return world_steps_; }
+
+  // The current genotypes of robot r's subpopulation (index = agent index), and of all robots (robot-major).
+  [[nodiscard]] std::span<const Genotype> subpopulation(int r) const noexcept {
+    return {genotypes_.data() + flat(r, 0), static_cast<std::size_t>(config_.num_virtual_agents)};
+  }
+  [[nodiscard]] std::span<const Genotype> population() const noexcept { return genotypes_; }
+
+  // The subpopulation robot r created when it completed its last counted generation (the evolved population
+  // after config().generations generations); empty until then.
+  [[nodiscard]] std::span<const Genotype> final_subpopulation(int r) const noexcept {
+    if (robot(r).generation < config_.generations) return {};
+    return {final_genotypes_.data() + flat(r, 0), static_cast<std::size_t>(config_.num_virtual_agents)};
+  }
+
+  // Robot r's current list of potential offspring O (always empty under centralized selection).
+  [[nodiscard]] std::span<const Genotype> offspring(int r) const noexcept {
+    return {offspring_[static_cast<std::size_t>(r)].data(), robot(r).offspring_count};
+  }
+
+  // The agent controlling robot r now (its index in the subpopulation), or -1 if the robot is idle.
+  [[nodiscard]] int controlling_agent(int r) const noexcept { return robot(r).current; }
+  [[nodiscard]] const Agent& agent(int r, int n) const noexcept { return agents_[flat(r, n)]; }
+  [[nodiscard]] double energy(int r, int n) const noexcept { return energy_[flat(r, n)]; }
+  [[nodiscard]] bool alive(int r, int n) const noexcept { return alive_[flat(r, n)] != 0; }
+  // The time-sharing round i (Algorithm 1 line 8) of robot r's current or, while idle, last time-sharing.
+  [[nodiscard]] int round(int r) const noexcept { return robot(r).round; }
+
+  [[nodiscard]] Observer& observer() noexcept { return observer_; }
+  [[nodiscard]] const Observer& observer() const noexcept { return observer_; }
+  [[nodiscard]] const Reproduction& reproduction() const noexcept { return reproduction_; }
+
+ private:
+  struct AgentStats {
+    int matings = 0;
+    int reproductive_matings = 0;
+    int task_events = 0;
+    int steps_lived = 0;
+    double reward_sum = 0.0;
+  };
+
+  struct RobotState {
+    Rng rng;                         // time-sharing orders, ReprodCond(), GenOps(), selection from O
+    int generation = 0;              // completed generations
+    int round = 0;                   // time-sharing round i of Algorithm 1 line 8 (1..N_ts), 0 before the first
+    int order_size = 0;              // live agents in this round's order
+    int position = 0;                // next position in the order
+    int steps_left = 0;              // steps left in the current time-sharing
+    int current = -1;                // controlling agent, -1 when idle
+    bool first_step = false;         // the next step is the first of a time-sharing
+    std::size_t offspring_count = 0; // |O|; offspring_[r][0 .. count) are the live entries
+  };
+
+  [[nodiscard]] std::size_t flat(int r, int n) const noexcept {
+    assert(r >= 0 && r < num_robots_ && n >= 0 && n < config_.num_virtual_agents);
+    return static_cast<std::size_t>(r) * static_cast<std::size_t>(config_.num_virtual_agents) +
+           static_cast<std::size_t>(n);
+  }
+  [[nodiscard]] RobotState& robot(int r) noexcept { return robots_[static_cast<std::size_t>(r)]; }
+  [[nodiscard]] const RobotState& robot(int r) const noexcept { return robots_[static_cast<std::size_t>(r)]; }
+
+  // Algorithm 1 lines 3-7, then the first time-sharing.
+  void start_generation(int r) {
+    RobotState& rs = robot(r);
+    for (int n = 0; n < config_.num_virtual_agents; ++n) {
+      const std::size_t i = flat(r, n);
+      world_->begin_lifetime(agents_[i], genotypes_[i]);  // Theta <- 0
+      alive_[i] = 1;
+      energy_[i] = config_.initial_energy;
+      stats_[i] = AgentStats{};
+    }
+    rs.offspring_count = 0;  // O <- []
+    rs.round = 0;
+    rs.order_size = 0;
+    rs.position = 0;
+    next_time_sharing(r);
+  }
+
+  // Lines 8-11: the next live agent of this round's random order; when the order is exhausted, a fresh random
+  // order of the live agents for the next round; after round N_ts (or with no agent left alive), the end of
+  // the generation.
+  void next_time_sharing(int r) {
+    RobotState& rs = robot(r);
+    int* order = order_.data() + flat(r, 0);
+    for (;;) {
+      if (rs.position < rs.order_size) {
+        // The order holds the agents alive at the start of the round, and an agent can only die during its
+        // own time-sharing, so every agent still ahead in the order is alive.
+        const int n = order[rs.position++];
+        assert(alive_[flat(r, n)] != 0);
+        rs.current = n;
+        rs.steps_left = config_.time_sharing_steps;
+        rs.first_step = true;
+        return;
+      }
+      if (rs.round == config_.num_time_sharings) break;
+      ++rs.round;
+      rs.order_size = 0;
+      rs.position = 0;
+      for (int n = 0; n < config_.num_virtual_agents; ++n) {
+        if (alive_[flat(r, n)] != 0) order[rs.order_size++] = n;
+      }
+      if (rs.order_size == 0) break;
+      shuffle(order, order + rs.order_size, rs.rng);
+    }
+    end_generation(r);
+  }
+
+  void end_generation(int r) {
+    RobotState& rs = robot(r);
+    rs.current = -1;
+    rs.first_step = false;
+    report_generation(r);
+    if (config_.selection == SelectionScheme::embodied) {
+      embodied_turnover(r);
+      ++rs.generation;
+      if (rs.generation == config_.generations) save_final_subpopulation(r);
+      update_completed_generations();
+      start_generation(r);
+    }
+    // Centralized: the robot waits, idle, until every robot is done (run_step calls centralized_turnover).
+  }
+
+  // Lines 14-15: AppChild(GenOps(G_n, G_rec)). The list's storage is kept across generations, so once it has
+  // grown to a generation's number of offspring no more allocation happens.
+  void append_offspring(int r, const Genotype& own, const Genotype& received) {
+    std::vector<Genotype>& list = offspring_[static_cast<std::size_t>(r)];
+    RobotState& rs = robot(r);
+    while (list.size() < rs.offspring_count + 2) list.emplace_back();
+    ops_.make_offspring(own, received, layout_, list[rs.offspring_count], list[rs.offspring_count + 1], rs.rng);
+    rs.offspring_count += 2;
+  }
+
+  // Lines 19-21: a partial Fisher-Yates shuffle draws min(N_va, |O|) distinct entries of O; each pick is
+  // swapped into the subpopulation (the replaced genotype's storage goes back to the list for reuse); the
+  // remaining agents get random genotypes.
+  void embodied_turnover(int r) {
+    RobotState& rs = robot(r);
+    std::vector<Genotype>& list = offspring_[static_cast<std::size_t>(r)];
+    const std::size_t n_va = static_cast<std::size_t>(config_.num_virtual_agents);
+    const std::size_t count = rs.offspring_count;
+    const std::size_t picks = std::min(n_va, count);
+    for (std::size_t k = 0; k < picks; ++k) {
+      const std::size_t j = k + static_cast<std::size_t>(uniform_below(rs.rng, count - k));
+      std::swap(list[k], list[j]);
+      std::swap(genotypes_[flat(r, static_cast<int>(k))], list[k]);
+    }
+    for (std::size_t k = picks; k < n_va; ++k) layout_.randomize(genotypes_[flat(r, static_cast<int>(k))], rs.rng);
+    rs.offspring_count = 0;
+  }
+
+  // Section 3.6, once every robot is done: fitness = reproductive matings, selection over the whole
+  // population, the new population placed in its (random) order; then every robot starts the next generation.
+  void centralized_turnover() {
+    for (std::size_t i = 0; i < stats_.size(); ++i) fitness_[i] = stats_[i].reproductive_matings;
+    std::vector<Genotype> next = centralized_selection(std::span<const Genotype>(genotypes_),
+                                                       std::span<const double>(fitness_), layout_, ops_,
+                                                       config_.centralized, global_rng_);
+    assert(next.size() == genotypes_.size());
+    genotypes_.swap(next);
+    for (int r = 0; r < num_robots_; ++r) {
+      ++robot(r).generation;
+      if (robot(r).generation == config_.generations) save_final_subpopulation(r);
+    }
+    update_completed_generations();
+    for (int r = 0; r < num_robots_; ++r) start_generation(r);
+  }
+
+  [[nodiscard]] bool all_robots_waiting() const noexcept {
+    return std::all_of(robots_.begin(), robots_.end(), [](const RobotState& rs) { return rs.current < 0; });
+  }
+
+  // One AgentRecord per agent of robot r's ending generation, and its share of the generation's summary.
+  void report_generation(int r) {
+    const int g = robot(r).generation;
+    if (g >= config_.generations) return;  // a finished robot's extra generations are not reported
+    while (first_pending_generation_ + static_cast<int>(pending_.size()) <= g) {
+      GenerationSummary summary;
+      summary.generation = first_pending_generation_ + static_cast<int>(pending_.size());
+      pending_.push_back(summary);
+    }
+    GenerationSummary& summary = pending_[static_cast<std::size_t>(g - first_pending_generation_)];
+    for (int n = 0; n < config_.num_virtual_agents; ++n) {
+      const std::size_t i = flat(r, n);
+      const AgentStats& st = stats_[i];
+      const AgentRecord record{r,
+                               n,
+                               g,
+                               st.matings,
+                               st.reproductive_matings,
+                               st.task_events,
+                               st.steps_lived,
+                               alive_[i] != 0,
+                               energy_[i],
+                               st.reward_sum,
+                               genotypes_[i]};
+      summary.add(record);
+      observer_.on_agent_record(record);
+    }
+  }
+
+  // Emits the summaries of the generations that every robot has now completed.
+  void update_completed_generations() {
+    int completed = robot(0).generation;
+    for (const RobotState& rs : robots_) completed = std::min(completed, rs.generation);
+    completed_generations_ = completed;
+    while (!pending_.empty() && first_pending_generation_ < completed) {
+      pending_.front().agent_steps = agent_steps_;
+      observer_.on_generation_complete(pending_.front());
+      pending_.pop_front();
+      ++first_pending_generation_;
+    }
+  }
+
+  void save_final_subpopulation(int r) {
+    for (int n = 0; n < config_.num_virtual_agents; ++n) final_genotypes_[flat(r, n)] = genotypes_[flat(r, n)];
+  }
+
+  World* world_;
+  GenotypeLayout layout_;
+  EmbodiedEvolutionConfig config_;
+  GeneticOperators ops_;
+  Reproduction reproduction_;
+  Observer observer_;
+  int num_robots_;
+  Rng global_rng_;  // initial genotypes and centralized selection
+
+  // Per agent, robot-major (index r * N_va + n).
+  std::vector<Genotype> genotypes_;     // G
+  std::vector<Agent> agents_;           // the world's controller state (Theta, ...)
+  std::vector<double> energy_;          // E
+  std::vector<unsigned char> alive_;    // A
+  std::vector<AgentStats> stats_;
+  std::vector<int> order_;              // each robot's N_va-slot time-sharing order
+  std::vector<double> fitness_;         // centralized fitness scratch
+  std::vector<Genotype> final_genotypes_;
+
+  // Per robot.
+  std::vector<RobotState> robots_;
+  std::vector<std::vector<Genotype>> offspring_;  // O (storage reused; RobotState::offspring_count live)
+  std::vector<Slot> slots_;
+
+  std::deque<GenerationSummary> pending_;  // generations not yet completed by every robot
+  int first_pending_generation_ = 0;
+  int completed_generations_ = 0;
+  std::int64_t agent_steps_ = 0;
+  std::int64_t world_steps_ = 0;
+};
+
+}  // namespace embevo

@@ -1,0 +1,60 @@
+// The interface between the embodied-evolution scheduler (embodied_evolution.hpp) and a world in which
+// N_sub robots act: what the scheduler tells the world about each robot before a step (which virtual agent
+// controls it, with which genotype and energy) and what the world reports back after it.
+//
+// Paper: Elfwing, Uchibe, Doya & Christensen (2011), Appendix A (Algorithm 1) and Appendix B (Algorithm 2).
+// The world plays the part of Controller() (Algorithm 1 line 12, Algorithm 2): it observes, selects a module,
+// learns, detects a successful mating and reports the energy change of UpdateEnergy() (Algorithm 2 line 13).
+// The scheduler owns everything of Algorithm 1 itself: the energies E (and the cap E_max), the alive flags A,
+// the time-sharing order, ReprodCond()/GenOps() (lines 13-15), death (lines 16-18) and the new generation
+// (lines 19-21). The scheduler knows nothing of arenas, sensors or learners.
+#pragma once
+
+#include <embevo/evolution/genotype.hpp>
+
+#include <concepts>
+#include <span>
+
+namespace embevo {
+
+// What the world reports for one robot after one step. The scheduler resets it to StepOutcome{} before every
+// step, so a world writes only what happened.
+struct StepOutcome {
+  double energy_delta = 0.0;  // change of the controlling agent's energy (survival task: -1 per step, +100 per capture)
+  double reward = 0.0;        // global reward the agent received (statistics only; the world's learners used it)
+  int mating_partner = -1;    // robot index of a successful mating partner this step (genotype exchange), or -1
+  int task_events = 0;        // task events to count (battery captures)
+};
+
+// One robot as the world sees it during one step.
+template <class Agent>
+struct RobotSlot {
+  Agent* agent = nullptr;              // the virtual agent controlling this robot now; nullptr: the robot is idle
+                                       // (centralized selection, waiting for the other robots) and should stand still
+  const Genotype* genotype = nullptr;  // the controlling agent's genotype (nullptr when idle)
+  double energy = 0.0;                 // its energy E before the step (the selector input E/E_max)
+  double max_energy = 0.0;             // E_max
+  bool first_step = false;             // first step of this agent's time-sharing: the controller must set
+                                       // m_old = -1 (Algorithm 2 lines 2-3) before selecting a module
+  StepOutcome outcome;                 // written by the world
+};
+
+// A world that N_sub robots act in, each under the virtual agent the scheduler assigns to it.
+//  - Agent: the per-virtual-agent controller state (learners, selector, cooldowns...). The scheduler allocates
+//    N_sub x N_va of them once, with make_agent(), and keeps them for the whole run.
+//  - begin_lifetime(a, g): a new generation starts for agent a with genotype g: the learners' Theta <- 0
+//    (Algorithm 1 line 3) and any task state of the agent reset. g stays valid and unchanged for the lifetime.
+//  - step(slots): advances ALL robots together by one step (robots act simultaneously), robot r under
+//    slots[r].agent, and writes slots[r].outcome. A robot may only report a mating partner that is controlled
+//    by an agent in the same step (slots[partner].agent != nullptr).
+template <class W>
+concept EmbodiedWorld = requires(W& w, const W& cw, typename W::Agent& a, const Genotype& g,
+                                 std::span<RobotSlot<typename W::Agent>> slots) {
+  typename W::Agent;
+  { cw.num_robots() } -> std::convertible_to<int>;
+  { w.make_agent() } -> std::same_as<typename W::Agent>;
+  w.begin_lifetime(a, g);
+  w.step(slots);
+};
+
+}  // namespace embevo
