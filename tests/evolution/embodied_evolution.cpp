@@ -750,3 +750,23 @@ TEST_CASE("runs are deterministic in the seed") {
   // The robots' own streams (time-sharing orders) depend on the seed too, not only the initial genotypes.
   CHECK_FALSE(controllers[124] == order_a);
 }
+
+TEST_CASE("set_population replaces the initial genotypes robot-major and restarts generation 0") {
+  mock::World world(2);
+  auto c = small_config();
+  Evo<> evo(world, small_layout(), c, 5);
+  const int n_va = c.num_virtual_agents;
+  std::vector<Genotype> given;
+  for (int i = 0; i < 2 * n_va; ++i) given.push_back(Genotype(static_cast<std::size_t>(small_layout().size()), 100.0 + i));
+  evo.set_population(given);
+  for (int r = 0; r < 2; ++r) {
+    for (int n = 0; n < n_va; ++n) {
+      // Robot r's agent n holds population[r * N_va + n], and begin_lifetime saw it.
+      CHECK(evo.subpopulation(r)[static_cast<std::size_t>(n)] == given[static_cast<std::size_t>(r * n_va + n)]);
+      CHECK(evo.agent(r, n).lifetime_genotype == given[static_cast<std::size_t>(r * n_va + n)]);
+    }
+  }
+  CHECK_THROWS_WITH(evo.set_population(std::vector<Genotype>(1)), Catch::Contains("N_sub x N_va"));
+  evo.run_step();
+  CHECK_THROWS_WITH(evo.set_population(given), Catch::Contains("before the first step"));
+}

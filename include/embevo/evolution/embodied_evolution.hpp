@@ -162,6 +162,27 @@ class EmbodiedEvolution {
     }
   }
 
+  // Replaces the initial genotypes (Algorithm 1 line 1) with given ones, robot-major (robot r's agents are
+  // population[r * N_va .. (r + 1) * N_va)), and restarts generation 0 in every robot. Only before the first
+  // step. Used to continue an evolution elsewhere (Section 5: two subpopulations moved to a smaller arena).
+  void set_population(std::span<const Genotype> population) {
+    if (agent_steps_ != 0) throw std::logic_error("EmbodiedEvolution::set_population: only before the first step");
+    if (population.size() != genotypes_.size()) {
+      throw std::invalid_argument("EmbodiedEvolution::set_population: expected N_sub x N_va = " +
+                                  std::to_string(genotypes_.size()) + " genotypes (got " +
+                                  std::to_string(population.size()) + ")");
+    }
+    for (std::size_t i = 0; i < population.size(); ++i) {
+      if (static_cast<int>(population[i].size()) != layout_.size()) {
+        throw std::invalid_argument("EmbodiedEvolution::set_population: genotype " + std::to_string(i) + " has " +
+                                    std::to_string(population[i].size()) + " genes, the layout " +
+                                    std::to_string(layout_.size()));
+      }
+      genotypes_[i] = population[i];
+    }
+    for (int r = 0; r < num_robots_; ++r) start_generation(r);
+  }
+
   EmbodiedEvolution(const EmbodiedEvolution&) = delete;
   EmbodiedEvolution& operator=(const EmbodiedEvolution&) = delete;
   EmbodiedEvolution(EmbodiedEvolution&&) = default;  // the world is referred to, never owned
