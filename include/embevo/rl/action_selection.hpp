@@ -1,0 +1,191 @@
+// Action selection for the Sarsa learning modules (Elfwing et al. 2011, Section 2.3.1):
+//  - Boltzmann softmax, Eq. 6: P(a|s) = exp(Q(s,a)/τ) / Σ_b exp(Q(s,b)/τ), evaluated as exp((Q(s,a) − max_b Q)/τ)
+//    so that no exponent is positive (no overflow); greedy when τ < 0.001 (Section 3.5).
+//  - greedy, argmax_a Q(s,a), with exact ties broken uniformly at random: with Θ = 0 a greedy agent picks at
+//    random among the untried actions (Section 4.4).
+//  - ε-greedy (Section 2.3.1), for comparison: a uniformly random action with probability ε, else greedy.
+// Every policy draws only through embevo::uniform01 / embevo::uniform_below, in a documented order, so a seed
+// reproduces the choices exactly (docs/action_selection.md). Nothing here allocates.
+#pragma once
+
+#include <embevo/random/distributions.hpp>
+#include <embevo/random/xoshiro256.hpp>
+
+#include <Eigen/Core>
+
+#include <cassert>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <stdexcept>
+
+namespace embevo {
+
+// The action values Q_s of one state (Algorithm 3, lines 6 and 18), one entry per action.
+template <int N>
+using ActionValues = Eigen::Matrix<double, N, 1>;
+
+// Section 3.5: "If τ was evolved to become less than 0.001, then the action selection was considered to be
+// greedy".
+inline constexpr double kDefaultGreedyThreshold = 0.001;
+
+// A policy maps the action values of the current state to an action index in [0, N). It may draw from the
+// engine; it may keep state (select is called on a non-const policy), but the library's policies do not.
+template <class P, int N>
+concept ActionPolicy = requires(P& policy, const ActionValues<N>& q, Rng& rng) {
+  { policy.select(q, rng) } -> std::convertible_to<int>;
+};
+
+namespace detail {
+
+template <int N>
+[[nodiscard]] bool all_finite(const ActionValues<N>& q) noexcept {
+  for (int a = 0; a < N; ++a) {
+    if (!std::isfinite(q[a])) return false;
+  }
+  return true;
+}
+
+}  // namespace detail
+
+// argmax_a q(a). Ties are exact equalities of the largest value. Draw rule: if the maximum is unique, nothing
+// is drawn; otherwise, with `count` maxima, k = uniform_below(rng, count) and the k-th maximum in increasing
+// action index is returned (k = 0 is the lowest index).
+template <int N, RandomEngine64 G>
+  requires(N > 0)
+[[nodiscard]] int greedy_action(const ActionValues<N>& q, G& rng) noexcept {
+  assert(detail::all_finite(q) && "greedy_action: non-finite Q-value");
+  double best = q[0];
+  int best_index = 0;
+  int count = 1;
+  for (int a = 1; a < N; ++a) {
+    if (q[a] > best) {
+      best = q[a];
+      best_index = a;
+      count = 1;
+    } else if (q[a] == best) {
+      ++count;
+    }
+  }
+  if (count == 1) return best_index;
+  auto k = uniform_below(rng, static_cast<std::uint64_t>(count));
+  for (int a = best_index;; ++a) {
+    if (q[a] == best) {
+      if (k == 0) return a;
+      --k;
+    }
+  }
+}
+
+// Eq. 6 for every action, for tests and analysis (select() does not call it). tau > 0.
+template <int N>
+  requires(N > 0)
+[[nodiscard]] ActionValues<N> softmax_probabilities(const ActionValues<N>& q, double tau) noexcept {
+  assert(tau > 0.0 && "softmax_probabilities: tau must be positive");
+  assert(detail::all_finite(q) && "softmax_probabilities: non-finite Q-value");
+  const double q_max = q.maxCoeff();
+  ActionValues<N> weight;
+  for (int a = 0; a < N; ++a) weight[a] = std::exp((q[a] - q_max) / tau);  // the maximum has weight 1
+  return weight / weight.sum();
+}
+
+// Always the greedy action (random among exact ties, see greedy_action).
+struct GreedyPolicy {
+  template <int N, RandomEngine64 G>
+    requires(N > 0)
+  [[nodiscard]] int select(const ActionValues<N>& q, G& rng) const noexcept {
+    return greedy_action(q, rng);
+  }
+};
+
+// Softmax action selection with temperature τ (Eq. 6); greedy when τ < greedy_threshold (Section 3.5).
+// Draw rule for softmax: one u = uniform01(rng); with the unnormalized weights w_a = exp((q_a − max q)/τ) and
+// W = w_0 + ... + w_{N-1} (summed in index order), the action is the lowest a with u·W < w_0 + ... + w_a.
+// In the greedy regime the draw rule is greedy_action's.
+class BoltzmannPolicy {
+ public:
+  BoltzmannPolicy() noexcept = default;  // τ = 1, threshold 0.001
+
+  // tau: the temperature, >= 0 (the evolution enforces only the lower limit 0, Section 3.5).
+  // greedy_threshold: τ below it means greedy selection; > 0, so τ = 0 is always greedy.
+  explicit BoltzmannPolicy(double tau, double greedy_threshold = kDefaultGreedyThreshold) {
+    set_greedy_threshold(greedy_threshold);
+    set_tau(tau);
+  }
+
+  void set_tau(double tau) {
+    if (!(std::isfinite(tau) && tau >= 0.0)) {
+      throw std::invalid_argument("BoltzmannPolicy: tau must be a finite number >= 0");
+    }
+    tau_ = tau;
+  }
+
+  void set_greedy_threshold(double greedy_threshold) {
+    if (!(std::isfinite(greedy_threshold) && greedy_threshold > 0.0)) {
+      throw std::invalid_argument("BoltzmannPolicy: greedy_threshold must be a finite number > 0");
+    }
+    greedy_threshold_ = greedy_threshold;
+  }
+
+  [[nodiscard]] double tau() const noexcept { return tau_; }
+  [[nodiscard]] double greedy_threshold() const noexcept { return greedy_threshold_; }
+  [[nodiscard]] bool is_greedy() const noexcept { return tau_ < greedy_threshold_; }
+
+  template <int N, RandomEngine64 G>
+    requires(N > 0)
+  [[nodiscard]] int select(const ActionValues<N>& q, G& rng) const noexcept {
+    if (is_greedy()) return greedy_action(q, rng);
+    assert(detail::all_finite(q) && "BoltzmannPolicy::select: non-finite Q-value");
+    int arg_max = 0;
+    for (int a = 1; a < N; ++a) {
+      if (q[a] > q[arg_max]) arg_max = a;
+    }
+    const double q_max = q[arg_max];
+    ActionValues<N> weight;
+    double total = 0.0;  // accumulated in the order of the search below, so that u·W < W = the last cumulative
+    for (int a = 0; a < N; ++a) {
+      weight[a] = std::exp((q[a] - q_max) / tau_);
+      total += weight[a];
+    }
+    const double target = uniform01(rng) * total;
+    double cumulative = 0.0;
+    for (int a = 0; a < N; ++a) {
+      cumulative += weight[a];
+      if (target < cumulative) return a;  // never an action of weight 0: its cumulative equals the previous one
+    }
+    return arg_max;  // not reached (u < 1 gives u·W < W); a safe answer all the same
+  }
+
+ private:
+  double tau_ = 1.0;
+  double greedy_threshold_ = kDefaultGreedyThreshold;
+};
+
+// ε-greedy (Section 2.3.1). Draw rule: one u = uniform01(rng); if u < ε the action is uniform_below(rng, N)
+// (any action, the greedy one included), else greedy_action's rule follows.
+class EpsilonGreedyPolicy {
+ public:
+  // epsilon: probability of a uniformly random action, in [0, 1].
+  explicit EpsilonGreedyPolicy(double epsilon) { set_epsilon(epsilon); }
+
+  void set_epsilon(double epsilon) {
+    if (!(epsilon >= 0.0 && epsilon <= 1.0)) {
+      throw std::invalid_argument("EpsilonGreedyPolicy: epsilon must be in [0, 1]");
+    }
+    epsilon_ = epsilon;
+  }
+
+  [[nodiscard]] double epsilon() const noexcept { return epsilon_; }
+
+  template <int N, RandomEngine64 G>
+    requires(N > 0)
+  [[nodiscard]] int select(const ActionValues<N>& q, G& rng) const noexcept {
+    if (bernoulli(rng, epsilon_)) return static_cast<int>(uniform_below(rng, static_cast<std::uint64_t>(N)));
+    return greedy_action(q, rng);
+  }
+
+ private:
+  double epsilon_ = 0.0;
+};
+
+}  // namespace embevo

@@ -1,0 +1,338 @@
+// Sarsa(λ) with tile coding, replacing traces with the optional clearing and potential-based shaping rewards:
+// Algorithm 3 of Elfwing et al. 2011 (Appendix C), with Eqs. 4, 5 and 8 (Sections 2.3.1 and 2.3.2).
+//
+// Algorithm 3 runs once per time step, executing the action in its middle (line 14). Here that call is split at
+// line 14 so the caller can run the environment in between:
+//   begin_step()  lines 2-13: re-initialization on a module switch, trace decay and replacement; returns a;
+//   (caller)      line 14:    execute a, observe r and s';
+//   end_step()    lines 15-23: TD error with shaping, next action, Θ update.
+// Φ(s) is passed in by the caller (the potential of the module's shaping reward function, Eq. 9) and stored,
+// so the Φ(s') given to end_step is the Φ(s) of the next step's line 15.
+//
+// The traces are kept sparse: only the rows (features) whose trace is non-zero are decayed (line 8) and
+// updated (lines 21-23). A row leaves the list only when all its traces are exactly zero, so the result is
+// exactly what the dense algorithm computes (rows with e = 0 would receive Θ += αδ·0/N_t = Θ). With the
+// paper's replacing traces with clearing a row has at most one non-zero trace, so the list stores
+// (feature, action, e) triples and no trace matrix exists; the other kinds keep a dense e and list rows.
+#pragma once
+
+#include <embevo/features/feature_state.hpp>
+#include <embevo/random/distributions.hpp>
+#include <embevo/rl/action_selection.hpp>
+
+#include <Eigen/Core>
+
+#include <cassert>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace embevo {
+
+enum class TraceKind {
+  replacing_with_clearing,  // the paper (Eq. 5, Algorithm 3 lines 9-13): e(s,a) = 1, e(s,a' ≠ a) = 0
+  replacing,                // e(s,a) = 1, the traces of the other actions in s only decay
+  accumulating,             // e(s,a) = e(s,a) + 1, for comparison
+};
+
+// The metaparameters the update uses (Section 2.3.3; τ belongs to the policy). Each in [0, 1].
+struct LearningRates {
+  double alpha;   // learning rate α (line 23)
+  double gamma;   // discount factor γ (lines 8 and 20)
+  double lambda;  // trace-decay rate λ (line 8)
+};
+
+template <int NumActions, std::size_t NumTilings, class Policy = BoltzmannPolicy>
+  requires(NumActions > 0 && NumTilings > 0 && ActionPolicy<Policy, NumActions>)
+class SarsaLambda {
+ public:
+  static constexpr int num_actions = NumActions;
+  static constexpr std::size_t num_tilings = NumTilings;  // N_t of line 23
+  using Features = ActiveFeatures<NumTilings>;              // I_s
+  using QVector = ActionValues<NumActions>;                 // Q_s
+  // n_t × |A|, one row per feature: a state's action values are a sum of contiguous rows.
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, NumActions,
+                               NumActions == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+
+  // num_features: n_t, the number of features (tiles) of the module, > 0. Θ = 0 and e = 0 initially.
+  // The rates must be set (set_rates) before the first step.
+  explicit SarsaLambda(int num_features, TraceKind kind = TraceKind::replacing_with_clearing, Policy policy = {})
+      : num_features_(checked_num_features(num_features)),
+        theta_(Matrix::Zero(num_features_, NumActions)),
+        trace_(Matrix::Zero(kind == TraceKind::replacing_with_clearing ? 0 : num_features_, NumActions)),
+        active_(static_cast<std::size_t>(num_features_), TraceEntry{}),
+        position_(static_cast<std::size_t>(num_features_), -1),
+        kind_(kind),
+        policy_(std::move(policy)) {
+    if (kind != TraceKind::replacing_with_clearing && kind != TraceKind::replacing &&
+        kind != TraceKind::accumulating) {
+      throw std::invalid_argument("SarsaLambda: kind must be a TraceKind enumerator");
+    }
+  }
+
+  // α, γ, λ each in [0, 1] (Section 2.3.3).
+  void set_rates(const LearningRates& rates) {
+    check_unit_interval(rates.alpha, "SarsaLambda: alpha must be in [0, 1]");
+    check_unit_interval(rates.gamma, "SarsaLambda: gamma must be in [0, 1]");
+    check_unit_interval(rates.lambda, "SarsaLambda: lambda must be in [0, 1]");
+    rates_ = rates;
+    rates_set_ = true;
+  }
+  [[nodiscard]] const LearningRates& rates() const noexcept { return rates_; }
+
+  [[nodiscard]] Policy& policy() noexcept { return policy_; }
+  [[nodiscard]] const Policy& policy() const noexcept { return policy_; }
+
+  // Θ ← 0 (the start of a generation, Algorithm 1 line 3; Section 3.3) and e ← 0. The next step must
+  // re-initialize (begin_step(true, ...)).
+  void reset_weights() noexcept {
+    theta_.setZero();
+    clear_traces();
+    phase_ = Phase::no_state;
+  }
+
+  // Lines 2-13. `reinitialize` is the test m ≠ m_old of line 2 (true on the first step of a time-sharing and
+  // whenever this module was not the one selected in the previous step). Then `current` and `phi_current`
+  // (Φ(s)) are the observed state of lines 4-5, otherwise they are ignored and the s' of the previous
+  // end_step is used. Returns the action a that the caller executes (line 14).
+  template <RandomEngine64 G>
+  int begin_step(bool reinitialize, const Features& current, double phi_current, G& rng) noexcept {
+    assert(rates_set_ && "SarsaLambda: set_rates before the first step");
+    assert(phase_ != Phase::awaiting_end && "SarsaLambda: begin_step called twice without end_step");
+    assert((reinitialize || phase_ == Phase::awaiting_begin) &&
+           "SarsaLambda: the first step (and the first after end_episode/reset_weights) must reinitialize");
+    if (reinitialize) {                                   // line 2: m ≠ m_old
+      assert(valid(current) && std::isfinite(phi_current));
+      clear_traces();                                     // line 3: e ← 0
+      features_ = current;                                // lines 4-5: s, I_s
+      phi_ = phi_current;
+      const QVector q = q_values(features_);              // line 6: Q_s
+      action_ = policy_.select(q, rng);                   // line 7: a from the policy
+      assert(action_ >= 0 && action_ < NumActions);
+    }
+    decay_traces(rates_.gamma * rates_.lambda);           // line 8: e ← γλe
+    set_traces();                                         // lines 9-13
+    phase_ = Phase::awaiting_end;
+    return action_;                                       // line 14: the caller executes a
+  }
+
+  // Lines 15-23, after the caller executed a (line 14) and observed the reward r and the next state s'
+  // (`next`, with potential `phi_next` = Φ(s')).
+  template <RandomEngine64 G>
+  void end_step(double reward, const Features& next, double phi_next, G& rng) noexcept {
+    assert(phase_ == Phase::awaiting_end && "SarsaLambda: end_step without begin_step");
+    assert(std::isfinite(reward) && valid(next) && std::isfinite(phi_next));
+    double delta = reward - q_value(features_, action_) - phi_;  // line 15: δ ← r − Σ_{i∈I_s} Θ(i,a) − Φ(s)
+    features_ = next;                                             // lines 16-17: s ← s', I_s
+    phi_ = phi_next;
+    const QVector q = q_values(features_);                        // line 18: Q_s
+    action_ = policy_.select(q, rng);                             // line 19: next a
+    assert(action_ >= 0 && action_ < NumActions);
+    delta += rates_.gamma * (q[action_] + phi_);                  // line 20: δ ← δ + γ(Σ Θ(i,a) + Φ(s'))
+    update_weights(delta);                                        // lines 21-23
+    phase_ = Phase::awaiting_begin;
+  }
+
+  // A terminal transition for episodic tasks (not used by the survival task): Q(terminal, ·) = 0 and
+  // Φ(terminal) = 0, so δ = r − Σ_{i∈I_s} Θ(i,a) − Φ(s) (line 15 with a zero line 20); then lines 21-23.
+  // The next step must re-initialize (begin_step(true, ...)), which also clears the traces.
+  void end_episode(double reward) noexcept {
+    assert(phase_ == Phase::awaiting_end && "SarsaLambda: end_episode without begin_step");
+    assert(std::isfinite(reward));
+    const double delta = reward - q_value(features_, action_) - phi_;
+    update_weights(delta);
+    phase_ = Phase::no_state;
+  }
+
+  // Q(s, ·) = Σ_{i∈I_s} Θ(i, ·) (Section 2.3.1), summed in the order of I_s.
+  [[nodiscard]] QVector q_values(const Features& s) const noexcept {
+    assert(valid(s));
+    QVector q = QVector::Zero();
+    for (const int i : s) q += theta_.row(i).transpose();
+    return q;
+  }
+
+  [[nodiscard]] int action() const noexcept { return action_; }  // the current a
+  [[nodiscard]] const Features& features() const noexcept { return features_; }  // the current I_s
+  [[nodiscard]] double potential() const noexcept { return phi_; }                // the stored Φ(s)
+
+  [[nodiscard]] double theta(int feature, int action) const noexcept {
+    assert(in_range(feature, action));
+    return theta_(feature, action);
+  }
+  // e(feature, action).
+  [[nodiscard]] double trace(int feature, int action) const noexcept {
+    assert(in_range(feature, action));
+    if (kind_ != TraceKind::replacing_with_clearing) return trace_(feature, action);
+    const int k = position_[static_cast<std::size_t>(feature)];
+    if (k < 0) return 0.0;
+    const TraceEntry& entry = active_[static_cast<std::size_t>(k)];
+    return entry.action == action ? entry.value : 0.0;
+  }
+  [[nodiscard]] const Matrix& weights() const noexcept { return theta_; }  // Θ
+  // e as a dense matrix (a copy, allocated: for tests and analysis, not for the hot path).
+  [[nodiscard]] Matrix traces() const {
+    if (kind_ != TraceKind::replacing_with_clearing) return trace_;
+    Matrix e = Matrix::Zero(num_features_, NumActions);
+    for (int k = 0; k < active_count_; ++k) {
+      const TraceEntry& entry = active_[static_cast<std::size_t>(k)];
+      e(entry.row, entry.action) = entry.value;
+    }
+    return e;
+  }
+
+  [[nodiscard]] int num_features() const noexcept { return num_features_; }
+  [[nodiscard]] TraceKind kind() const noexcept { return kind_; }
+  // How many rows (features) currently have a non-zero trace (or may have, until the next decay).
+  [[nodiscard]] int active_trace_rows() const noexcept { return active_count_; }
+
+ private:
+  enum class Phase { no_state, awaiting_begin, awaiting_end };
+
+  static int checked_num_features(int n) {
+    if (n <= 0) throw std::invalid_argument("SarsaLambda: num_features must be > 0");
+    return n;
+  }
+
+  static void check_unit_interval(double value, const char* message) {
+    if (!(value >= 0.0 && value <= 1.0)) throw std::invalid_argument(message);
+  }
+
+  [[nodiscard]] bool in_range(int feature, int action) const noexcept {
+    return feature >= 0 && feature < num_features_ && action >= 0 && action < NumActions;
+  }
+
+  [[nodiscard]] bool valid(const Features& s) const noexcept {
+    if (s.count < 1 || s.count > static_cast<int>(NumTilings)) return false;
+    for (const int i : s) {
+      if (i < 0 || i >= num_features_) return false;
+    }
+    return true;
+  }
+
+  [[nodiscard]] double q_value(const Features& s, int action) const noexcept {
+    double q = 0.0;
+    for (const int i : s) q += theta_(i, action);
+    return q;
+  }
+
+  void clear_traces() noexcept {
+    for (int k = 0; k < active_count_; ++k) {
+      const int row = active_[static_cast<std::size_t>(k)].row;
+      if (kind_ != TraceKind::replacing_with_clearing) trace_.row(row).setZero();
+      position_[static_cast<std::size_t>(row)] = -1;
+    }
+    active_count_ = 0;
+  }
+
+  // Line 8, e ← γλe, on the listed rows only (the others are zero). A row whose traces become exactly zero
+  // (γλ = 0, or underflow) leaves the list.
+  void decay_traces(double decay) noexcept {
+    if (decay == 1.0) return;  // 1·e = e exactly
+    int k = 0;
+    if (kind_ == TraceKind::replacing_with_clearing) {
+      while (k < active_count_) {
+        double& e = active_[static_cast<std::size_t>(k)].value;
+        e *= decay;
+        if (e == 0.0) {
+          remove_active(k);
+        } else {
+          ++k;
+        }
+      }
+    } else {
+      while (k < active_count_) {
+        auto e = trace_.row(active_[static_cast<std::size_t>(k)].row);
+        e *= decay;
+        if ((e.array() == 0.0).all()) {
+          remove_active(k);
+        } else {
+          ++k;
+        }
+      }
+    }
+  }
+
+  // Lines 9-13 for every i ∈ I_s.
+  void set_traces() noexcept {
+    for (const int i : features_) {
+      int& k = position_[static_cast<std::size_t>(i)];
+      if (k < 0) {
+        k = active_count_++;
+        active_[static_cast<std::size_t>(k)].row = i;
+      }
+      switch (kind_) {
+        case TraceKind::replacing_with_clearing: {
+          // line 10: e(i,a) ← 1 (replacing trace); lines 11-13: e(i,a') ← 0 for a' ≠ a (optional clearing),
+          // which here means that the row's one non-zero trace is now the one of a.
+          TraceEntry& entry = active_[static_cast<std::size_t>(k)];
+          entry.action = action_;
+          entry.value = 1.0;
+          break;
+        }
+        case TraceKind::replacing:
+          trace_(i, action_) = 1.0;  // line 10 only
+          break;
+        case TraceKind::accumulating:
+          trace_(i, action_) += 1.0;
+          break;
+      }
+    }
+  }
+
+  // Lines 21-23: Θ(i,a') ← Θ(i,a') + αδe(i,a')/N_t for all i, a'; rows off the list have e = 0.
+  void update_weights(double delta) noexcept {
+    assert(std::isfinite(delta));
+    const double step = rates_.alpha * delta / static_cast<double>(NumTilings);
+    if (step == 0.0) return;  // Θ + 0·e = Θ
+    if (kind_ == TraceKind::replacing_with_clearing) {
+      for (int k = 0; k < active_count_; ++k) {
+        const TraceEntry& entry = active_[static_cast<std::size_t>(k)];
+        theta_(entry.row, entry.action) += step * entry.value;
+      }
+    } else {
+      for (int k = 0; k < active_count_; ++k) {
+        const int row = active_[static_cast<std::size_t>(k)].row;
+        theta_.row(row) += step * trace_.row(row);
+      }
+    }
+  }
+
+  // Swap-remove entry k of the list (order does not matter: each row is updated independently).
+  void remove_active(int k) noexcept {
+    const auto slot = static_cast<std::size_t>(k);
+    position_[static_cast<std::size_t>(active_[slot].row)] = -1;
+    const auto last = static_cast<std::size_t>(--active_count_);
+    if (slot != last) {
+      active_[slot] = active_[last];
+      position_[static_cast<std::size_t>(active_[slot].row)] = k;
+    }
+  }
+
+  // One listed row. With clearing, `action` and `value` are its one possibly non-zero trace e(row, action);
+  // otherwise only `row` is used and the traces are in trace_.
+  struct TraceEntry {
+    int row = 0;
+    int action = 0;
+    double value = 0.0;
+  };
+
+  int num_features_;
+  Matrix theta_;                             // Θ (n_t × |A|)
+  Matrix trace_;                             // e (n_t × |A|); empty with clearing (the list holds e)
+  std::vector<TraceEntry> active_;           // rows with non-zero traces: the first active_count_ entries
+  std::vector<int> position_;                // per row: its index in active_, or -1 if not listed
+  int active_count_ = 0;
+  Features features_{};                      // I_s of the current s
+  double phi_ = 0.0;                         // Φ(s)
+  int action_ = 0;                           // a
+  LearningRates rates_{0.0, 0.0, 0.0};
+  bool rates_set_ = false;
+  TraceKind kind_;
+  Policy policy_;
+  Phase phase_ = Phase::no_state;
+};
+
+}  // namespace embevo
