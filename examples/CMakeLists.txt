@@ -1,3 +1,12 @@
-# Example programs. Each is a small program on the public headers; the survival task lives in survival/.
+# Example programs on the public headers. The survival task (Sections 3-5) lives in survival/; its headers are
+# included as "survival/...".
+find_package(Threads REQUIRED)
+
 add_executable(rl_demo rl_demo.cpp)
 target_link_libraries(rl_demo PRIVATE embevo::embevo embevo_settings)
+
+foreach(program survival transfer analyze scene)
+  add_executable(${program} survival/${program}.cpp)
+  target_include_directories(${program} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${program} PRIVATE embevo::embevo embevo_settings Threads::Threads)
+endforeach()

@@ -1,0 +1,123 @@
+// survival: embodied evolution of the learning ability on the Cyber Rodent survival task (Sections 2-4), with
+// the paper's embodied selection or the centralized baseline (Section 3.6). Writes config.json,
+// generations.csv, populations/ and summary.json into --out (docs/OUTPUTS.md).
+#include "survival/config/survival_config.hpp"
+#include "survival/experiment/command_line.hpp"
+#include "survival/experiment/evolution_run.hpp"
+#include "survival/experiment/outputs.hpp"
+#include "survival/experiment/parallel_runs.hpp"
+#include "survival/output/atomic_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <string>
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: survival [options]
+  --selection S     embodied (default), centralized or both
+  --config FILE     JSON merged over the paper's settings (docs/CONFIG.md)
+  --generations N   generations per run (paper: 400)
+  --runs N          independent runs (paper: 20), seeds derived from --seed
+  --threads T       runs in parallel (outputs do not depend on T)
+  --seed S          master seed (default 1)
+  --agents N        virtual agents per robot (paper: 20)
+  --save-every K    save populations every K generations (default 50; 0: only the figures' and the last)
+  --out DIR         output folder (default out)
+  --quiet           no progress line
+)";
+
+nlohmann::ordered_json final_figures(const survival::RunResult& r) {
+  nlohmann::ordered_json j;
+  if (r.rows.empty()) return j;
+  const auto& last = r.rows.back();
+  j["generation"] = last.generation;
+  j["reproductive_matings_mean"] = last.reproductive_matings.mean;
+  j["matings_mean"] = last.matings.mean;
+  j["batteries_mean"] = last.batteries.mean;
+  j["alive_fraction"] = last.alive_fraction;
+  j["alpha_mean"] = last.alpha.mean;
+  j["gamma_mean"] = last.gamma.mean;
+  j["lambda_mean"] = last.lambda.mean;
+  j["tau_mean"] = last.tau.mean;
+  j["tau_median"] = last.tau_median;
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    survival::SurvivalConfig config;
+    const auto options = survival::parse_command_line(argc, argv, config, kUsage,
+                                                      [](const std::string&, auto&&) { return false; });
+    const std::filesystem::path out(options.out);
+    std::error_code error;
+    std::filesystem::create_directories(out, error);
+    if (error) throw survival::OutputError(out.string() + ": cannot create the output folder");
+
+    const auto jobs = survival::make_jobs(config, options.selections);
+    // Validate the whole configuration before any long work starts.
+    {
+      const auto layout = embevo::paper_genotype_layout(jobs.front().config.genotype);
+      survival::SurvivalWorld probe(jobs.front().config, layout, 0);
+      (void)probe;
+    }
+    survival::write_file_atomically(out / "config.json", survival::config_json(jobs.front().config));
+
+    const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
+    const auto start = std::chrono::steady_clock::now();
+    const auto results = survival::run_jobs(jobs, config.run.threads, options.quiet, [&](const survival::RunResult& r) {
+      survival::write_populations(out, r, layout);
+    });
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    std::string csv = survival::generations_csv_header();
+    std::int64_t agent_steps = 0;
+    nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+    std::map<std::string, std::vector<const survival::RunResult*>> by_selection;
+    for (const auto& r : results) {
+      survival::append_generation_rows(csv, r);
+      agent_steps += r.agent_steps;
+      by_selection[r.selection].push_back(&r);
+      runs.push_back({{"selection", r.selection}, {"run", r.run}, {"seed", r.seed}, {"agent_steps", r.agent_steps},
+                      {"wall_seconds", r.wall_seconds}, {"final", final_figures(r)}});
+    }
+    survival::write_file_atomically(out / "generations.csv", csv);
+
+    nlohmann::ordered_json summary;
+    summary["program"] = "survival";
+    summary["selections"] = options.selections;
+    summary["master_seed"] = config.run.seed;
+    summary["threads"] = config.run.threads;
+    summary["wall_seconds"] = wall;
+    summary["agent_steps"] = agent_steps;
+    summary["agent_steps_per_second"] = wall > 0 ? static_cast<double>(agent_steps) / wall : 0.0;
+    summary["runs"] = runs;
+    nlohmann::ordered_json finals;
+    for (const auto& [selection, list] : by_selection) {
+      double repro = 0.0, batteries = 0.0;
+      for (const auto* r : list) {
+        if (r->rows.empty()) continue;
+        repro += r->rows.back().reproductive_matings.mean;
+        batteries += r->rows.back().batteries.mean;
+      }
+      const auto k = static_cast<double>(list.size());
+      finals[selection] = {{"reproductive_matings_mean_over_runs", repro / k}, {"batteries_mean_over_runs", batteries / k}};
+    }
+    summary["final"] = finals;
+    survival::write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+    std::fprintf(stderr, "survival: %zu run(s), %lld agent-steps in %.1f s (%.2f M agent-steps/s); outputs in %s\n",
+                 results.size(), static_cast<long long>(agent_steps), wall,
+                 wall > 0 ? static_cast<double>(agent_steps) / wall / 1e6 : 0.0, out.string().c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "survival: error: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,270 @@
+// transfer: Section 5 in simulation. Phase 1 evolves 4 robots for 100 generations in the 2.5 m arena; phase 2
+// moves two of the subpopulations into the small arena (1.25 m x 1.75 m, 6 battery packs) and evolves them
+// 100 more generations; phase 3 tests the best individual of each for one lifetime (1200 steps), 100 trials,
+// with and without its evolved shaping rewards in the Q-value updates (Figure 11).
+// Writes transfer.csv (one row per run, trial, robot and shaping condition) and transfer_summary.json.
+#include "survival/config/survival_config.hpp"
+#include "survival/experiment/command_line.hpp"
+#include "survival/experiment/evolution_run.hpp"
+#include "survival/experiment/outputs.hpp"
+#include "survival/output/atomic_file.hpp"
+#include "survival/task/survival_world.hpp"
+
+#include <embevo/evolution/embodied_evolution.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: transfer [options]
+  --config FILE       JSON merged over the paper's settings (docs/CONFIG.md)
+  --phase1 N          generations with 4 robots in the large arena (paper: 100)
+  --phase2 N          further generations of 2 subpopulations in the small arena (paper: 100)
+  --trials N          test lifetimes per condition (paper: 100)
+  --runs N            independent transfer experiments (default 1), seeds derived from --seed
+  --threads T         runs in parallel (outputs do not depend on T)
+  --seed S            master seed (default 1)
+  --out DIR           output folder (default out)
+  --quiet             no progress output
+)";
+
+struct TrialResult {
+  int matings = 0;
+  int batteries = 0;
+  int steps_lived = 0;
+};
+
+// The best individual of a subpopulation's last generation: most reproductive matings, then matings, then
+// batteries (Section 5: "the best performing individuals").
+int best_index(const std::vector<survival::AgentSummary>& agents, int robot) {
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(agents.size()); ++i) {
+    const auto& a = agents[static_cast<std::size_t>(i)];
+    if (a.robot != robot) continue;
+    if (best < 0) {
+      best = i;
+      continue;
+    }
+    const auto& b = agents[static_cast<std::size_t>(best)];
+    if (std::tie(a.reproductive_matings, a.matings, a.batteries) > std::tie(b.reproductive_matings, b.matings, b.batteries)) {
+      best = i;
+    }
+  }
+  return best;
+}
+
+// One test lifetime: each robot controlled by its own individual for N_ts x T_ts steps without time-sharing
+// turns (one continuous control period), Theta = 0 at the start, energy as in evolution.
+std::vector<TrialResult> test_lifetime(const survival::SurvivalConfig& config, const embevo::GenotypeLayout& layout,
+                                       const std::vector<embevo::Genotype>& genotypes, bool shaping, std::uint64_t seed) {
+  survival::SurvivalConfig c = config;
+  c.learning.shaping = shaping;
+  survival::SurvivalWorld world(c, layout, seed);
+  const int n = world.num_robots();
+  std::vector<survival::SurvivalAgent> agents;
+  for (int r = 0; r < n; ++r) {
+    agents.push_back(world.make_agent());
+    world.begin_lifetime(agents.back(), genotypes[static_cast<std::size_t>(r)]);
+  }
+  std::vector<survival::SurvivalWorld::Slot> slots(static_cast<std::size_t>(n));
+  std::vector<double> energy(static_cast<std::size_t>(n), c.evolution.initial_energy);
+  std::vector<TrialResult> result(static_cast<std::size_t>(n));
+  std::vector<bool> alive(static_cast<std::size_t>(n), true);
+  const int lifetime = c.evolution.num_time_sharings * c.evolution.time_sharing_steps;
+  for (int t = 0; t < lifetime; ++t) {
+    for (int r = 0; r < n; ++r) {
+      auto& s = slots[static_cast<std::size_t>(r)];
+      const bool live = alive[static_cast<std::size_t>(r)];
+      s = survival::SurvivalWorld::Slot{};
+      s.agent = live ? &agents[static_cast<std::size_t>(r)] : nullptr;
+      s.genotype = live ? &genotypes[static_cast<std::size_t>(r)] : nullptr;
+      s.energy = energy[static_cast<std::size_t>(r)];
+      s.max_energy = c.evolution.max_energy;
+      s.first_step = t == 0;
+    }
+    world.step(slots);
+    for (int r = 0; r < n; ++r) {
+      const auto i = static_cast<std::size_t>(r);
+      if (!alive[i]) continue;
+      const auto& o = slots[i].outcome;
+      energy[i] = std::min(energy[i] + o.energy_delta, c.evolution.max_energy);
+      result[i].batteries += o.task_events;
+      result[i].matings += o.mating_partner >= 0 ? 1 : 0;
+      result[i].steps_lived = t + 1;
+      if (energy[i] < 0) alive[i] = false;
+    }
+  }
+  return result;
+}
+
+struct TransferRun {
+  int run = 0;
+  std::uint64_t seed = 0;
+  std::vector<embevo::Genotype> best;
+  std::vector<std::vector<TrialResult>> with_shaping;     // [trial][robot]
+  std::vector<std::vector<TrialResult>> without_shaping;  // [trial][robot]
+  survival::RunResult phase1;
+  survival::RunResult phase2;
+};
+
+TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::SurvivalConfig& small, int phase1,
+                         int phase2, int trials, int run) {
+  TransferRun t;
+  t.run = run;
+  t.seed = survival::run_seed(large.run.seed, run);
+  const auto layout = embevo::paper_genotype_layout(large.genotype);
+
+  // Phase 1: the standard experiment, 4 robots.
+  survival::SurvivalConfig c1 = large;
+  c1.evolution.generations = phase1;
+  t.phase1.run = run;
+  t.phase1.selection = "phase1";
+  std::vector<embevo::Genotype> carried;
+  {
+    survival::SurvivalWorld world(c1, layout, survival::world_seed(t.seed));
+    survival::RunRecorder recorder(c1, layout, t.phase1, nullptr);
+    embevo::EmbodiedEvolution<survival::SurvivalWorld, embevo::EnergyProportionalReproduction, survival::RunRecorder>
+        evolution(world, layout, c1.evolution, survival::evolution_seed(t.seed), {}, recorder);
+    evolution.run();
+    // The subpopulations of robots 0 and 1 as they stand after their last reported generation.
+    for (int r = 0; r < small.robots; ++r) {
+      for (const auto& g : evolution.final_subpopulation(r)) carried.push_back(g);
+    }
+  }
+  // Phase 2: two subpopulations in the small arena.
+  survival::SurvivalConfig c2 = small;
+  c2.evolution.generations = phase2;
+  c2.run.save_every = 0;
+  t.phase2.run = run;
+  t.phase2.selection = "phase2";
+  {
+    const std::uint64_t seed2 = embevo::derive_seed(t.seed, 2);
+    survival::SurvivalWorld world(c2, layout, survival::world_seed(seed2));
+    survival::RunRecorder recorder(c2, layout, t.phase2, nullptr);
+    embevo::EmbodiedEvolution<survival::SurvivalWorld, embevo::EnergyProportionalReproduction, survival::RunRecorder>
+        evolution(world, layout, c2.evolution, survival::evolution_seed(seed2), {}, recorder);
+    evolution.set_population(carried);
+    evolution.run();
+  }
+  // The best individual of each subpopulation in phase 2's last generation.
+  const survival::SavedPopulation& last = t.phase2.populations.back();
+  for (int r = 0; r < small.robots; ++r) {
+    const int b = best_index(last.agents, r);
+    t.best.push_back(last.genotypes[static_cast<std::size_t>(b)]);
+  }
+  // Phase 3: test lifetimes, the same world seeds with and without shaping.
+  for (int trial = 0; trial < trials; ++trial) {
+    const std::uint64_t seed3 = embevo::derive_seed(embevo::derive_seed(t.seed, 3), static_cast<std::uint64_t>(trial));
+    t.with_shaping.push_back(test_lifetime(c2, layout, t.best, true, seed3));
+    t.without_shaping.push_back(test_lifetime(c2, layout, t.best, false, seed3));
+  }
+  return t;
+}
+
+nlohmann::ordered_json mean_std_json(const std::vector<double>& v) {
+  double m = 0.0;
+  for (const double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  double s = 0.0;
+  for (const double x : v) s += (x - m) * (x - m);
+  return {{"mean", m}, {"std", std::sqrt(s / static_cast<double>(v.size()))}, {"n", v.size()}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    survival::SurvivalConfig config;
+    int phase1 = 100;
+    int phase2 = 100;
+    int trials = 100;
+    const auto options = survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
+      if (flag == "--phase1") phase1 = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
+      else if (flag == "--phase2") phase2 = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
+      else if (flag == "--trials") trials = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
+      else return false;
+      return true;
+    });
+    const survival::SurvivalConfig small = survival::small_arena(config);
+    const std::filesystem::path out(options.out);
+    std::filesystem::create_directories(out);
+    survival::write_file_atomically(out / "config.json", survival::config_json(config));
+
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<TransferRun> runs(static_cast<std::size_t>(config.run.runs));
+    std::atomic<int> next{0};
+    std::mutex lock;
+    std::exception_ptr failure;
+    auto worker = [&]() {
+      for (int i = next.fetch_add(1); i < config.run.runs; i = next.fetch_add(1)) {
+        try {
+          runs[static_cast<std::size_t>(i)] = run_transfer(config, small, phase1, phase2, trials, i);
+          if (!options.quiet) std::fprintf(stderr, "transfer: run %d done\n", i);
+        } catch (...) {
+          std::lock_guard<std::mutex> guard(lock);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < std::min(config.run.threads, config.run.runs); ++t) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+    if (failure) std::rethrow_exception(failure);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    std::string csv = "run,trial,robot,shaping,matings,batteries,steps_lived\n";
+    std::vector<double> m_with, m_without;
+    std::vector<std::vector<double>> b_with(static_cast<std::size_t>(small.robots)), b_without(b_with);
+    for (const auto& t : runs) {
+      for (int shaping = 1; shaping >= 0; --shaping) {
+        const auto& results = shaping ? t.with_shaping : t.without_shaping;
+        for (std::size_t trial = 0; trial < results.size(); ++trial) {
+          for (std::size_t r = 0; r < results[trial].size(); ++r) {
+            const auto& x = results[trial][r];
+            char line[128];
+            std::snprintf(line, sizeof line, "%d,%zu,%zu,%d,%d,%d,%d\n", t.run, trial, r, shaping, x.matings,
+                          x.batteries, x.steps_lived);
+            csv += line;
+            (shaping ? b_with : b_without)[r].push_back(x.batteries);
+          }
+          // A mating involves both robots: the trial's number of matings is robot 0's count.
+          (shaping ? m_with : m_without).push_back(results[trial][0].matings);
+        }
+      }
+    }
+    survival::write_file_atomically(out / "transfer.csv", csv);
+    nlohmann::ordered_json summary;
+    summary["program"] = "transfer";
+    summary["phase1_generations"] = phase1;
+    summary["phase2_generations"] = phase2;
+    summary["trials_per_run"] = trials;
+    summary["runs"] = config.run.runs;
+    summary["master_seed"] = config.run.seed;
+    summary["wall_seconds"] = wall;
+    summary["matings_with_shaping"] = mean_std_json(m_with);
+    summary["matings_without_shaping"] = mean_std_json(m_without);
+    for (std::size_t r = 0; r < b_with.size(); ++r) {
+      summary["batteries_with_shaping_CR" + std::to_string(r + 1)] = mean_std_json(b_with[r]);
+      summary["batteries_without_shaping_CR" + std::to_string(r + 1)] = mean_std_json(b_without[r]);
+    }
+    survival::write_file_atomically(out / "transfer_summary.json", summary.dump(2) + "\n");
+    std::fprintf(stderr, "transfer: matings with shaping %.2f ± %.2f, without %.2f ± %.2f (%.0f s); outputs in %s\n",
+                 summary["matings_with_shaping"]["mean"].get<double>(), summary["matings_with_shaping"]["std"].get<double>(),
+                 summary["matings_without_shaping"]["mean"].get<double>(),
+                 summary["matings_without_shaping"]["std"].get<double>(), wall, out.string().c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "transfer: error: %s\n", e.what());
+    return 2;
+  }
+}
