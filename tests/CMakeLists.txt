@@ -4,12 +4,15 @@ find_package(Catch2 2.13 REQUIRED)
 add_library(embevo_catch_main STATIC main.cpp)
 target_link_libraries(embevo_catch_main PUBLIC Catch2::Catch2 embevo::embevo embevo_settings)
 target_include_directories(embevo_catch_main PUBLIC ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(embevo_catch_main PUBLIC EMBEVO_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+find_package(Threads REQUIRED)
+target_link_libraries(embevo_catch_main PUBLIC Threads::Threads)
 
 # Tests mirror the headers: tests/<concern>/<component>.cpp tests include/embevo/<concern>/<component>.hpp
 # (and tests/survival/... the survival example's headers). Each file is its own executable and ctest test.
 file(GLOB_RECURSE EMBEVO_TEST_SOURCES CONFIGURE_DEPENDS
   RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
-list(FILTER EMBEVO_TEST_SOURCES EXCLUDE REGEX "^(packaging|support)/")
+list(FILTER EMBEVO_TEST_SOURCES EXCLUDE REGEX "^(packaging|support)/|/golden/")
 foreach(source IN LISTS EMBEVO_TEST_SOURCES)
   string(REGEX REPLACE "\\.cpp$" "" name ${source})
   string(REPLACE "/" "_" name "test_${name}")

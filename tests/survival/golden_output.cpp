@@ -1,0 +1,61 @@
+// Golden output: a short fixed-seed run of both selection schemes must reproduce, byte for byte, the
+// generations.csv and last population stored in tests/survival/golden/. It guards every optimization of the
+// hot loop: the same seed must give the same outputs before and after. A deliberate change of the model
+// regenerates the files with  EMBEVO_UPDATE_GOLDEN=1 ./build/tests/test_survival_golden_output
+// (and the change is explained in the commit).
+#include "survival/config/survival_config.hpp"
+#include "survival/experiment/evolution_run.hpp"
+#include "survival/experiment/outputs.hpp"
+#include "survival/experiment/parallel_runs.hpp"
+#include "survival/output/atomic_file.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+const std::filesystem::path golden_dir = std::filesystem::path(EMBEVO_TESTS_DIR) / "survival" / "golden";
+
+survival::SurvivalConfig golden_config() {
+  survival::SurvivalConfig c;  // the paper's settings, smaller subpopulations and lifetimes
+  c.evolution.num_virtual_agents = 4;
+  c.evolution.time_sharing_steps = 200;
+  c.evolution.generations = 4;
+  c.run.runs = 2;
+  c.run.seed = 2011;
+  c.run.save_every = 0;
+  return c;
+}
+
+void check_or_update(const std::string& name, const std::string& produced) {
+  const auto path = golden_dir / name;
+  if (std::getenv("EMBEVO_UPDATE_GOLDEN") != nullptr) {
+    std::filesystem::create_directories(golden_dir);
+    survival::write_file_atomically(path, produced);
+    WARN("updated " << path.string());
+    return;
+  }
+  const std::string expected = survival::read_file(path);
+  INFO("golden file " << path.string() << " (regenerate with EMBEVO_UPDATE_GOLDEN=1 after a deliberate model change)");
+  CHECK(produced == expected);
+}
+
+}  // namespace
+
+TEST_CASE("a fixed-seed run reproduces the golden generations.csv and final population") {
+  const auto config = golden_config();
+  const auto jobs = survival::make_jobs(config, {"embodied", "centralized"});
+  const auto results = survival::run_jobs(jobs, 1, true, nullptr);
+  std::string csv = survival::generations_csv_header();
+  for (const auto& r : results) survival::append_generation_rows(csv, r);
+  check_or_update("generations.csv", csv);
+  const auto layout = embevo::paper_genotype_layout(config.genotype);
+  for (const auto& r : results) {
+    REQUIRE_FALSE(r.populations.empty());
+    const auto& last = r.populations.back();
+    check_or_update(survival::population_file_name(r, last.generation), survival::population_json(last, r, layout));
+  }
+}
