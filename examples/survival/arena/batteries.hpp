@@ -36,7 +36,7 @@ inline constexpr int kMaxBatteries = 32;
 struct BatteryConfig {
   int count = 8;                   // packs in the arena (Section 3.2; Section 5's hardware arena: 6)
   double radius = 0.04;            // m, footprint of a pack, used to keep new packs off robots and apart
-  double capture_distance = 0.05;  // m, largest distance from the jaw point to a pack's centre for a capture
+  double capture_distance = 0.08;  // m, largest distance from the jaw point to a pack's centre for a capture
   double wall_margin = 0.04;       // m, least distance from a pack's centre to a wall (= radius: inside the arena)
   int max_placement_tries = 100000;  // rejection-sampling draws before a placement gives up
 };

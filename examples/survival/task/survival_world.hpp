@@ -239,14 +239,16 @@ class SurvivalWorld {
       const bool reinitialize = agent.module_switch.select(m);
       embevo::Rng& rng = robot_rng_[i];
       agent.module = m;
+      // The module's state is needed only when it (re)starts (Algorithm 3 lines 2-7); otherwise the learner
+      // continues from the s' it stored at the end of the previous step.
       if (m == foraging_module) {
-        const auto in = foraging_input(r, agent);
+        const auto in = reinitialize ? foraging_input(r, agent) : ModuleInput<ForagingLearner>{};
         agent.action = agent.foraging.begin_step(reinitialize, in.features, in.phi, rng);
         const auto& a = config_.task.foraging_actions[static_cast<std::size_t>(agent.action)];
         commands_[i] = WheelCommand{a[0], a[1]};
         magnet_on_[i] = 1;  // Section 3.3: the magnet is on whenever the foraging module runs
       } else {
-        const auto in = mating_input(r, agent);
+        const auto in = reinitialize ? mating_input(r, agent) : ModuleInput<MatingLearner>{};
         agent.action = agent.mating.begin_step(reinitialize, in.features, in.phi, rng);
         const auto& a = config_.task.mating_actions[static_cast<std::size_t>(agent.action)];
         commands_[i] = WheelCommand{a[0], a[1]};

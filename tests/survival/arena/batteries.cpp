@@ -24,6 +24,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 const RobotGeometry kGeometry{};  // body radius 0.11 m, jaw at (0.11, 0) in the robot frame
 const ArenaConfig kArena{};       // 2.5 m x 2.5 m
+// The hand-worked scenes below use a 0.05 m capture distance (a pack touching the jaw point); the default
+// (0.08 m, the jaw's width) is checked separately.
+const BatteryConfig kTestConfig{.capture_distance = 0.05};
 
 double distance(Vec2 a, Vec2 b) { return (a - b).norm(); }
 
@@ -56,7 +59,7 @@ void park_all(BatteryField& field) {
 TEST_CASE("the defaults are the paper's eight packs") {
   const BatteryField field;
   CHECK(field.count() == 8);  // Section 3.2
-  CHECK(field.config().capture_distance == 0.05);
+  CHECK(field.config().capture_distance == 0.08);  // docs/MODEL.md: a pack anywhere across the jaw's width
   CHECK(field.positions().size() == 8);
 }
 
@@ -67,7 +70,7 @@ TEST_CASE("place_all gives every pack a free position") {
       std::array<Pose, 4> robots{};
       for (std::size_t i = 0; i < robots.size(); ++i)
         robots[i] = survival::random_free_pose(std::span<const Pose>(robots.data(), i), kGeometry, kArena, rng);
-      BatteryField field;
+      BatteryField field(kTestConfig);
       field.place_all(robots, kGeometry, kArena, rng);
       for (int k = 0; k < field.count(); ++k) require_free(field, k, robots, kArena);
     }
@@ -123,7 +126,7 @@ TEST_CASE("a pack's new position is uniform over the arena inside the margin") {
 
 TEST_CASE("a capture needs the magnet on and the pack at the jaw") {
   embevo::Rng rng(8);
-  BatteryField field;
+  BatteryField field(kTestConfig);
   park_all(field);
   // Robot at (1, 1) facing +x: jaw at (1.11, 1). Pack 0 at (1.15, 1), 0.04 m from the jaw.
   const std::array<Pose, 1> robots{Pose{{1.0, 1.0}, 0.0}};
@@ -152,7 +155,7 @@ TEST_CASE("a capture needs the magnet on and the pack at the jaw") {
 
 TEST_CASE("the capture distance is measured from the jaw: just inside captures, just outside does not") {
   embevo::Rng rng(9);
-  BatteryField field;
+  BatteryField field(kTestConfig);
   park_all(field);
   // Robot at (1, 1) facing +y: jaw at (1, 1.11). A 3-4-5 offset (0.03, 0.04) from the jaw has length 0.05.
   const std::array<Pose, 1> robots{Pose{{1.0, 1.0}, kPi / 2}};
@@ -170,7 +173,7 @@ TEST_CASE("the capture distance is measured from the jaw: just inside captures, 
 
 TEST_CASE("of several packs at the jaw the closest is captured, one per robot per step") {
   embevo::Rng rng(10);
-  BatteryField field;
+  BatteryField field(kTestConfig);
   park_all(field);
   const std::array<Pose, 1> robots{Pose{{1.0, 1.0}, 0.0}};  // jaw at (1.11, 1)
   const std::array<std::uint8_t, 1> magnet{1};
@@ -196,7 +199,7 @@ TEST_CASE("one pack reached by two jaws in the same step goes to the robot first
   const std::array<std::uint8_t, 2> magnet{1, 1};
   for (const auto& order : {std::array<int, 2>{0, 1}, std::array<int, 2>{1, 0}}) {
     embevo::Rng rng(11);
-    BatteryField field;
+    BatteryField field(kTestConfig);
     park_all(field);
     field.set_position(4, {1.13, 1.0});
     std::array<int, 2> captures{};
@@ -213,7 +216,7 @@ TEST_CASE("over a long run the count stays constant and packs never overlap or l
   std::array<Pose, 4> robots{};
   for (std::size_t i = 0; i < robots.size(); ++i)
     robots[i] = survival::random_free_pose(std::span<const Pose>(robots.data(), i), kGeometry, kArena, rng);
-  BatteryField field;
+  BatteryField field(kTestConfig);
   field.place_all(robots, kGeometry, kArena, rng);
   const std::array<survival::WheelCommand, 5> foraging{{{167, -167}, {250, 167}, {250, 250}, {167, 250}, {-167, 167}}};
   std::array<int, 4> order{0, 1, 2, 3};
