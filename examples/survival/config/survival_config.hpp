@@ -17,6 +17,7 @@
 #include <embevo/rl/sarsa_lambda.hpp>
 
 #include <array>
+#include <cstdio>
 #include <cstdint>
 #include <numbers>
 #include <string>
@@ -87,13 +88,21 @@ inline SurvivalConfig small_arena(SurvivalConfig config) {
 
 namespace detail {
 
-inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+inline std::string round12(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.12g", x);
+  return buffer;
+}
 
-// An angle kept in radians in the struct, written in degrees in JSON.
+// An angle kept in radians in the struct, written in degrees in JSON. Written rounded to 12 significant digits
+// and read back with the same conversion as the defaults (survival::degrees), so that the paper's 30 degrees is
+// written as 30 and a written config.json reproduces the run bit for bit.
 inline void angle_degrees(ConfigBinder& b, const std::string& key, double& radians, double lo_deg, double hi_deg) {
-  double deg = radians * kRadToDeg;
+  double deg = radians * 180.0 / std::numbers::pi;
+  if (b.mode() == ConfigBinder::Mode::write) deg = std::stod(round12(deg));
+  const double before = deg;
   b.number(key, deg, lo_deg, hi_deg);
-  radians = deg / kRadToDeg;
+  if (b.mode() == ConfigBinder::Mode::read && deg != before) radians = degrees(deg);
 }
 
 inline void point(ConfigBinder& b, const std::string& key, Vec2& p, double limit) {

@@ -1,0 +1,18 @@
+# Google Benchmark harness (scripts/benchmark.sh builds and runs it). Outside the test suite; enabled with
+# -DEMBEVO_BUILD_BENCHMARKS=ON. Needs Debian's libbenchmark-dev (Google Benchmark 1.7).
+#   bench_components: tile coding, RBF potential, one Sarsa(lambda) step (include/embevo)
+#   bench_survival:   one arena step, a whole run, runs over threads (examples/survival)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+if(NOT CMAKE_CONFIGURATION_TYPES AND NOT CMAKE_BUILD_TYPE STREQUAL "Release")
+  message(WARNING "embevo benchmarks: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release; the figures will "
+                  "not be representative")
+endif()
+
+foreach(name components survival)
+  add_executable(bench_${name} ${name}.cpp)
+  # The survival headers are included as "survival/...".
+  target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+  target_link_libraries(bench_${name} PRIVATE embevo::embevo embevo_settings benchmark::benchmark Threads::Threads)
+endforeach()

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Builds and runs the Google Benchmark harness (benchmarks/): embevo's components (tile coding, RBF potential, one
+# Sarsa(lambda) step) and the survival task (one arena step, whole runs, runs over threads).
+#
+# Usage: scripts/benchmark.sh [benchmark options...]     e.g. scripts/benchmark.sh --benchmark_filter=sarsa
+#   Configures build-bench/ (Release, benchmarks on, tests and examples off), builds bench_components and
+#   bench_survival, runs both and prints the console table; the full results (every repetition, the machine
+#   context) go to out/benchmarks/components.json and out/benchmarks/survival.json, and nproc, the CPU model and
+#   the load average before and after to out/benchmarks/machine.txt. Takes about 1-2 minutes.
+# Environment: BENCH_MIN_TIME (seconds per benchmark and repetition, default 0.3), BENCH_REPETITIONS (default 3;
+#   the table shows their mean, median, stddev and cv), JOBS (build parallelism, default nproc).
+# Installs what the build needs and is missing (scripts/install-deps.sh, then libbenchmark-dev), through sudo when
+# not root. Google Benchmark's "Library was built as DEBUG" warning refers to Debian's build of the benchmark
+# library itself, not to embevo's code, which is compiled -O3 -DNDEBUG.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build="$root/build-bench"
+out="$root/out/benchmarks"
+min_time="${BENCH_MIN_TIME:-0.3}"
+repetitions="${BENCH_REPETITIONS:-3}"
+jobs="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
+
+"$root/scripts/install-deps.sh"
+if ! dpkg-query -W -f='${Status}' libbenchmark-dev 2>/dev/null | grep -q "install ok installed"; then
+  echo "installing: libbenchmark-dev" >&2
+  sudo=""
+  [[ $(id -u) -ne 0 ]] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends libbenchmark-dev >/dev/null
+fi
+
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DEMBEVO_BUILD_BENCHMARKS=ON -DEMBEVO_BUILD_TESTS=OFF \
+  -DEMBEVO_BUILD_EXAMPLES=OFF >/dev/null
+cmake --build "$build" --target bench_components bench_survival -j "$jobs"
+
+mkdir -p "$out"
+machine() {
+  echo "nproc: $(nproc)"
+  echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
+  echo "load average $1: $(cut -d' ' -f1-3 /proc/loadavg)"
+}
+{
+  echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+  echo "commit: $(git -C "$root" describe --always --dirty 2>/dev/null || echo unknown)"
+  machine before
+} >"$out/machine.txt"
+cat "$out/machine.txt"
+
+for name in components survival; do
+  echo
+  "$build/benchmarks/bench_$name" \
+    --benchmark_min_time="$min_time" \
+    --benchmark_repetitions="$repetitions" \
+    --benchmark_display_aggregates_only=true \
+    --benchmark_out="$out/$name.json" \
+    --benchmark_out_format=json \
+    "$@"
+done
+
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out/machine.txt"
+echo "results: $out/components.json $out/survival.json $out/machine.txt"
