@@ -124,8 +124,8 @@ def figure5(path, out):
     gens = sorted({int(r["generation"]) for r in rows})
     wanted = [g for g in gens if g in (10, 40)] + [gens[-1]]
     wanted = sorted(set(wanted))
-    fig, axes = plt.subplots(2 * len(wanted), 3, figsize=(11, 3.2 * len(wanted)),
-                             gridspec_kw={"height_ratios": [4, 1] * len(wanted)})
+    fig, axes = plt.subplots(2 * len(wanted), 3, figsize=(11, 3.6 * len(wanted)), constrained_layout=True,
+                             gridspec_kw={"height_ratios": [4, 1] * len(wanted), "width_ratios": [3, 1, 2]})
     layout = {(0, 0): 2, (0, 1): 3, (0, 2): 1, (1, 0): 4, (1, 2): 5}
     names = {1: "S1 battery + face", 2: "S2 battery + tail LED", 3: "S3 battery", 4: "S4 tail LED", 5: "S5 face"}
     for gi, g in enumerate(wanted):
@@ -133,13 +133,23 @@ def figure5(path, out):
             ax = axes[2 * gi + row][col]
             sub = [r for r in rows if int(r["generation"]) == g and int(r["state_type"]) == t]
             xs, ys, z = grid(sub, "robot_cm", "battery_cm", "foraging_energy_mean")
-            extent = [min(xs) - 2.5, max(xs) + 2.5, min(ys) - 2.5, max(ys) + 2.5]
+            if t in (2, 4):  # the paper's "negative" x-axis: distance to the tail LED
+                z = [row[::-1] for row in z]
+                extent = [-max(xs) - 2.5, -min(xs) + 2.5, min(ys) - 2.5, max(ys) + 2.5]
+            else:
+                extent = [min(xs) - 2.5, max(xs) + 2.5, min(ys) - 2.5, max(ys) + 2.5]
             im = ax.imshow(z, origin="lower", aspect="auto", extent=extent, cmap="jet", vmin=0, vmax=500)
             ax.set_title("gen %d: %s" % (g, names[t]), fontsize=8)
             ax.tick_params(labelsize=7)
+            if t == 3:
+                ax.set_xticks([])
+            if row == 1:
+                ax.set_yticks([])
+            ax.set_xlim(extent[0], extent[1])
         axes[2 * gi + 1][1].axis("off")
     fig.colorbar(im, ax=axes, shrink=0.6, label="energy threshold E_m (forage at or below)")
-    fig.suptitle("Figure 5: module selection policy (x: distance to tail LED / face, y: distance to battery, cm)")
+    fig.suptitle("Figure 5: selection policy. x: distance to tail LED (< 0) or face (> 0), y: to battery (cm)",
+                 fontsize=10)
     fig.savefig(os.path.join(out, "fig5_selection_policy.png"), dpi=100)
     plt.close(fig)
 
