@@ -24,6 +24,9 @@ foreach(source IN LISTS EMBEVO_TEST_SOURCES)
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
 
+# The survival programs run end to end on a tiny size (outputs, determinism across threads, errors).
+include(${CMAKE_CURRENT_SOURCE_DIR}/survival/programs.cmake)
+
 # Every public header compiles on its own (it carries its own includes), and two translation units that
 # include all of them link together (no missing inline, no ODR violation).
 file(GLOB_RECURSE EMBEVO_PUBLIC_HEADERS CONFIGURE_DEPENDS

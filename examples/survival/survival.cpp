@@ -7,6 +7,9 @@
 #include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/task/survival_world.hpp"
+
+#include <embevo/evolution/embodied_evolution.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -56,19 +59,24 @@ int main(int argc, char** argv) {
     survival::SurvivalConfig config;
     const auto options = survival::parse_command_line(argc, argv, config, kUsage,
                                                       [](const std::string&, auto&&) { return false; });
+    const auto jobs = survival::make_jobs(config, options.selections);
+    // Validate the whole configuration before any output is written or long work starts: a world, the
+    // scheduler (its own checks, make_agent and begin_lifetime) for each selection scheme.
+    for (const auto& job : jobs) {
+      if (job.run != 0) continue;
+      const auto layout = embevo::paper_genotype_layout(job.config.genotype);
+      survival::SurvivalWorld world(job.config, layout, 0);
+      embevo::EmbodiedEvolution<survival::SurvivalWorld> probe(world, layout, job.config.evolution, 0);
+    }
     const std::filesystem::path out(options.out);
     std::error_code error;
     std::filesystem::create_directories(out, error);
     if (error) throw survival::OutputError(out.string() + ": cannot create the output folder");
-
-    const auto jobs = survival::make_jobs(config, options.selections);
-    // Validate the whole configuration before any long work starts.
-    {
-      const auto layout = embevo::paper_genotype_layout(jobs.front().config.genotype);
-      survival::SurvivalWorld probe(jobs.front().config, layout, 0);
-      (void)probe;
-    }
-    survival::write_file_atomically(out / "config.json", survival::config_json(jobs.front().config));
+    // run.threads does not change any result, so config.json records the default (summary.json has the count):
+    // the same run gives the same config.json whatever --threads is.
+    survival::SurvivalConfig written = jobs.front().config;
+    written.run.threads = survival::RunConfig{}.threads;
+    survival::write_file_atomically(out / "config.json", survival::config_json(written));
 
     const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
     const auto start = std::chrono::steady_clock::now();

@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -181,7 +182,7 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.integer("angle_centres", l.angle_centres, 1, 32);
     b.integer("distance_centres", l.distance_centres, 1, 32);
     b.number("rbf_sigma", l.rbf_sigma, 1e-9, inf);
-    b.number("greedy_threshold", l.greedy_threshold, 0.0, inf);
+    b.number("greedy_threshold", l.greedy_threshold, std::numeric_limits<double>::min(), inf);  // > 0
     b.choice("traces", l.traces, {"replacing_with_clearing", "replacing", "accumulating"});
     b.boolean("shaping", l.shaping);
     b.finish();

@@ -70,6 +70,7 @@ class SurvivalWorld {
         foraging_potential_(potential_config(config.learning, 1)),
         mating_potential_(potential_config(config.learning, 2)),
         vision_(config.vision),
+        traces_(detail::trace_kind(config.learning.traces)),
         w_(layout.segment(embevo::paper_segment::w)),
         v_foraging_(layout.segment(embevo::paper_segment::v_foraging)),
         v_mating_(layout.segment(embevo::paper_segment::v_mating)),
@@ -105,9 +106,8 @@ class SurvivalWorld {
   [[nodiscard]] int num_robots() const noexcept { return num_robots_; }
 
   [[nodiscard]] Agent make_agent() const {
-    const auto traces = detail::trace_kind(config_.learning.traces);
-    Agent agent(ForagingLearner(foraging_coder_.num_features(), traces),
-                MatingLearner(mating_coder_.num_features(), traces), MatingCooldown(config_.task.mating_cooldown_steps));
+    Agent agent(ForagingLearner(foraging_coder_.num_features(), traces_),
+                MatingLearner(mating_coder_.num_features(), traces_), MatingCooldown(config_.task.mating_cooldown_steps));
     agent.shaping = config_.learning.shaping;
     return agent;
   }
@@ -340,6 +340,7 @@ class SurvivalWorld {
   Potential foraging_potential_;
   Potential mating_potential_;
   Vision vision_;
+  embevo::TraceKind traces_;
   embevo::Segment w_;
   embevo::Segment v_foraging_;
   embevo::Segment v_mating_;

@@ -1,0 +1,476 @@
+// SurvivalConfig (examples/survival/config/survival_config.hpp): the paper preset, its one JSON description
+// (describe() over ConfigBinder, config_binder.hpp) and the config file / command line front end
+// (experiment/command_line.hpp): every default against the paper, write-then-read round trips, partial files,
+// and the one-line error for every kind of bad input.
+#include "survival/config/survival_config.hpp"
+
+#include "survival/config/config_binder.hpp"
+#include "survival/experiment/command_line.hpp"
+#include "survival/output/atomic_file.hpp"
+#include "survival/task/survival_agent.hpp"
+
+#include <embevo/evolution/genotype.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <variant>
+#include <vector>
+
+using namespace survival;
+using nlohmann::json;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+json write(SurvivalConfig c) {
+  json j;
+  auto writer = ConfigBinder::writer(j);
+  describe(writer, c);
+  return j;
+}
+
+SurvivalConfig read(const json& j, SurvivalConfig c = {}) {
+  auto reader = ConfigBinder::reader(j);
+  describe(reader, c);
+  return c;
+}
+
+// The message of the ConfigError that reading `j` over the defaults throws ("" if none).
+std::string read_error(const json& j) {
+  try {
+    (void)read(j);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == std::string::npos; }
+
+// A scratch folder of its own (tests may run in parallel), removed at the end.
+struct ScratchDir {
+  std::filesystem::path path;
+  explicit ScratchDir(const std::string& name)
+      : path(std::filesystem::temp_directory_path() /
+             ("embevo-test-config-" + name + "-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+  [[nodiscard]] std::string file(const std::string& name, const std::string& content) const {
+    const auto p = path / name;
+    write_file_atomically(p, content);
+    return p.string();
+  }
+};
+
+std::string merge_error(const std::string& file) {
+  SurvivalConfig c;
+  try {
+    merge_config_file(c, file);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("SurvivalConfig: every default is the paper's value (Sections 3.1-3.6)", "[survival_config]") {
+  const SurvivalConfig c;
+  // Section 3.5: four robots, 20 virtual agents each, three time-sharings of 400 steps, 400 generations (Fig. 4).
+  CHECK(c.robots == 4);
+  CHECK(c.evolution.num_virtual_agents == 20);
+  CHECK(c.evolution.num_time_sharings == 3);
+  CHECK(c.evolution.time_sharing_steps == 400);
+  CHECK(c.evolution.generations == 400);
+  CHECK(c.evolution.selection == embevo::SelectionScheme::embodied);
+  // Section 3.4: E_max = 500, E_init = 400, -1 per step, +100 per battery.
+  CHECK(c.evolution.initial_energy == 400.0);
+  CHECK(c.evolution.max_energy == 500.0);
+  CHECK(c.task.energy_per_step == 1.0);
+  CHECK(c.task.battery_energy == 100.0);
+  // Section 3.5: one-point crossover with probability 1, mutation probability 0.1, N(0, 0.1^2).
+  CHECK(c.evolution.genetic_operators.crossover_probability == 1.0);
+  CHECK(c.evolution.genetic_operators.mutation_probability == 0.1);
+  CHECK(c.evolution.genetic_operators.mutation_stddev == 0.1);
+  // Section 3.6: the fittest 10 % pass unchanged, tournaments of two.
+  CHECK(c.evolution.centralized.elite_fraction == 0.1);
+  CHECK(c.evolution.centralized.tournament_size == 2);
+  // Section 3.5: the genotype: 5 + 15 + 27 + 4 = 51 genes; w and v ~ N(0, 0.1^2); alpha in [0, 1/3], gamma,
+  // lambda, tau in [0, 1]; metaparameters kept in their initial ranges except tau (only >= 0).
+  CHECK(c.genotype.num_selector_weights == 5);
+  CHECK(c.genotype.num_foraging_shaping == 15);
+  CHECK(c.genotype.num_mating_shaping == 27);
+  CHECK(c.genotype.weight_init.mean == 0.0);
+  CHECK(c.genotype.weight_init.stddev == 0.1);
+  CHECK(c.genotype.alpha_init.lo == 0.0);
+  CHECK(c.genotype.alpha_init.hi == 1.0 / 3.0);
+  CHECK(c.genotype.gamma_init.lo == 0.0);
+  CHECK(c.genotype.gamma_init.hi == 1.0);
+  CHECK(c.genotype.lambda_init.lo == 0.0);
+  CHECK(c.genotype.lambda_init.hi == 1.0);
+  CHECK(c.genotype.tau_init.lo == 0.0);
+  CHECK(c.genotype.tau_init.hi == 1.0);
+  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  CHECK(layout.size() == 51);
+  CHECK(layout.segment(embevo::paper_segment::tau).bounds.lower == 0.0);
+  CHECK(layout.segment(embevo::paper_segment::tau).bounds.upper == std::numeric_limits<double>::infinity());
+  CHECK(layout.segment(embevo::paper_segment::alpha).bounds.upper == 1.0 / 3.0);
+  // Section 3.3: rewards, the 50-step cooldown and the two action sets (mm/s, left and right wheel).
+  CHECK(c.task.battery_reward == 1.0);
+  CHECK(c.task.mating_reward == 1.0);
+  CHECK(c.task.mating_cooldown_steps == 50);
+  const std::array<WheelPair, 5> foraging{{{167, -167}, {250, 167}, {250, 250}, {167, 250}, {-167, 167}}};
+  const std::array<WheelPair, 7> mating{{{0, 0}, {167, -167}, {250, 167}, {250, 250}, {167, 250}, {-167, 167},
+                                         {-167, -167}}};
+  CHECK(c.task.foraging_actions == foraging);
+  CHECK(c.task.mating_actions == mating);
+  CHECK(kMatingAction == 0);  // "The first action, (0, 0), was defined as the mating action"
+  // Section 3.3: 3 tilings of 11 x 4 tiles offset by a constant amount; RBF grids 4 x 3 with sigma = sqrt(2)/4;
+  // Section 3.5: greedy below tau = 0.001; Eq. 5 with the clearing of Algorithm 3 lines 11-13.
+  CHECK(kTilings == 3);
+  CHECK(c.learning.angle_tiles == 11);
+  CHECK(c.learning.distance_tiles == 4);
+  CHECK(c.learning.tiling_offsets == "uniform");
+  CHECK(c.learning.angle_centres == 4);
+  CHECK(c.learning.distance_centres == 3);
+  CHECK(c.learning.rbf_sigma == std::sqrt(2.0) / 4.0);
+  CHECK(c.learning.greedy_threshold == 0.001);
+  CHECK(c.learning.traces == "replacing_with_clearing");
+  CHECK(c.learning.shaping);
+  // Section 3.2: the 2.5 m x 2.5 m arena with eight battery packs; Section 3.3: 240 ms steps.
+  CHECK(c.arena.width == 2.5);
+  CHECK(c.arena.height == 2.5);
+  CHECK(c.arena.step_seconds == 0.24);
+  CHECK(c.batteries.count == 8);
+  // Section 3.1: 22 cm long.
+  CHECK(2.0 * c.robot.body_radius == Approx(0.22));
+  // Section 3.1: field of view +-75 deg; within +-45 deg batteries and tail LEDs up to 1.2 m, faces up to 0.8 m;
+  // 0.2 m at +-75 deg. Section 3.2: noise 1 deg and 2 cm.
+  CHECK(c.vision.field_of_view_half_angle == Approx(75.0 * pi / 180.0).epsilon(1e-15));
+  CHECK(c.vision.full_range_half_angle == Approx(45.0 * pi / 180.0).epsilon(1e-15));
+  CHECK(c.vision.battery_range == 1.2);
+  CHECK(c.vision.tail_led_range == 1.2);
+  CHECK(c.vision.face_range == 0.8);
+  CHECK(c.vision.edge_range == 0.2);
+  CHECK(c.vision.angle_noise_sd == Approx(1.0 * pi / 180.0).epsilon(1e-15));
+  CHECK(c.vision.distance_noise_sd == 0.02);
+  // Section 3.2: infrared 1 m, [-30, 30] deg.
+  CHECK(c.infrared.range == 1.0);
+  CHECK(c.infrared.half_angle == Approx(30.0 * pi / 180.0).epsilon(1e-15));
+  // Section 3.3: (s + 75 deg) / 150 deg and 1 - s / d_max with d_max 1.2 m (batteries, tail LEDs), 0.8 m (faces).
+  CHECK(c.encoder.angle_half_range == Approx(75.0 * pi / 180.0).epsilon(1e-15));
+  CHECK(c.encoder.battery_distance_max == 1.2);
+  CHECK(c.encoder.tail_led_distance_max == 1.2);
+  CHECK(c.encoder.face_distance_max == 0.8);
+
+  SECTION("the written JSON shows the paper's numbers, angles in whole degrees") {
+    const json j = write(c);
+    CHECK(j["robots"] == 4);
+    CHECK(j["evolution"]["agents_per_robot"] == 20);
+    CHECK(j["evolution"]["selection"] == "embodied");
+    CHECK(j["vision"]["field_of_view_half_angle_deg"].get<double>() == 75.0);
+    CHECK(j["vision"]["full_range_half_angle_deg"].get<double>() == 45.0);
+    CHECK(j["vision"]["angle_noise_sd_deg"].get<double>() == 1.0);
+    CHECK(j["infrared"]["half_angle_deg"].get<double>() == 30.0);
+    CHECK(j["encoder"]["angle_half_range_deg"].get<double>() == 75.0);
+    CHECK(j["task"]["mating_action_0"] == json::array({0.0, 0.0}));
+    CHECK(j["task"]["foraging_action_4"] == json::array({-167.0, 167.0}));
+    CHECK(j["arena"]["batteries"] == 8);
+  }
+}
+
+TEST_CASE("SurvivalConfig: small_arena() is Section 5's setting", "[survival_config]") {
+  const SurvivalConfig paper;
+  const SurvivalConfig small = small_arena(paper);
+  CHECK(small.arena.width == 1.25);
+  CHECK(small.arena.height == 1.75);
+  CHECK(small.robots == 2);
+  CHECK(small.batteries.count == 6);
+  // Nothing else changes.
+  json expected = write(paper);
+  expected["arena"]["width"] = 1.25;
+  expected["arena"]["height"] = 1.75;
+  expected["robots"] = 2;
+  expected["arena"]["batteries"] = 6;
+  CHECK(write(small) == expected);
+}
+
+TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[survival_config]") {
+  SECTION("the paper preset, bit for bit (angles included)") {
+    const SurvivalConfig paper;
+    const SurvivalConfig back = read(write(paper));
+    CHECK(write(back) == write(paper));
+    CHECK(back.vision.field_of_view_half_angle == paper.vision.field_of_view_half_angle);
+    CHECK(back.vision.full_range_half_angle == paper.vision.full_range_half_angle);
+    CHECK(back.vision.face_visible_half_angle == paper.vision.face_visible_half_angle);
+    CHECK(back.vision.angle_noise_sd == paper.vision.angle_noise_sd);
+    CHECK(back.infrared.half_angle == paper.infrared.half_angle);
+    CHECK(back.encoder.angle_half_range == paper.encoder.angle_half_range);
+  }
+
+  SECTION("a configuration that differs from the paper everywhere") {
+    SurvivalConfig c;
+    c.robots = 3;
+    c.evolution.num_virtual_agents = 7;
+    c.evolution.num_time_sharings = 2;
+    c.evolution.time_sharing_steps = 123;
+    c.evolution.initial_energy = 321.5;
+    c.evolution.max_energy = 654.25;
+    c.evolution.generations = 17;
+    c.evolution.selection = embevo::SelectionScheme::centralized;
+    c.evolution.genetic_operators = {0.75, 0.05, 0.2};
+    c.evolution.centralized.elite_fraction = 0.2;
+    c.evolution.centralized.tournament_size = 3;
+    c.genotype.weight_init = {0.01, 0.3};
+    c.genotype.alpha_init = {0.0, 0.5};
+    c.genotype.gamma_init = {0.1, 0.9};
+    c.genotype.lambda_init = {0.2, 0.8};
+    c.genotype.tau_init = {0.0, 2.0};
+    c.task.energy_per_step = 2.0;
+    c.task.battery_energy = 50.0;
+    c.task.battery_reward = 0.5;
+    c.task.mating_reward = 2.5;
+    c.task.mating_cooldown_steps = 25;
+    c.task.foraging_actions[2] = {300.0, 301.0};
+    c.task.mating_actions[6] = {-100.0, -99.5};
+    c.learning.angle_tiles = 9;
+    c.learning.distance_tiles = 5;
+    c.learning.tiling_offsets = "asymmetric";
+    c.learning.angle_centres = 5;
+    c.learning.distance_centres = 2;
+    c.learning.rbf_sigma = 0.3;
+    c.learning.greedy_threshold = 0.01;
+    c.learning.traces = "accumulating";
+    c.learning.shaping = false;
+    c.arena.width = 3.0;
+    c.arena.height = 2.0;
+    c.arena.step_seconds = 0.1;
+    c.batteries.count = 5;
+    c.batteries.radius = 0.03;
+    c.batteries.capture_distance = 0.06;
+    c.batteries.wall_margin = 0.05;
+    c.robot.body_radius = 0.12;
+    c.robot.wheel_base = 0.13;
+    c.robot.camera = {0.07, 0.01};
+    c.robot.jaw = {0.12, 0.0};
+    c.robot.ir_port = {0.09, -0.03};
+    c.robot.face = {0.12, 0.001};
+    c.robot.tail_led = {-0.11, 0.0};
+    c.vision.field_of_view_half_angle = degrees(70.0);
+    c.vision.full_range_half_angle = degrees(33.3);
+    c.vision.battery_range = 1.1;
+    c.vision.tail_led_range = 1.3;
+    c.vision.face_range = 0.7;
+    c.vision.edge_range = 0.25;
+    c.vision.face_visible_half_angle = degrees(80.0);
+    c.vision.angle_noise_sd = degrees(2.5);
+    c.vision.distance_noise_sd = 0.03;
+    c.encoder.angle_half_range = degrees(70.0);
+    c.encoder.battery_distance_max = 1.1;
+    c.encoder.tail_led_distance_max = 1.3;
+    c.encoder.face_distance_max = 0.7;
+    c.infrared.range = 0.9;
+    c.infrared.half_angle = degrees(25.0);
+    c.run.runs = 5;
+    c.run.seed = 18446744073709551615ULL;  // the largest seed survives (JSON unsigned)
+    c.run.threads = 3;
+    c.run.save_every = 7;
+
+    const json j = write(c);
+    const SurvivalConfig back = read(j);
+    CHECK(write(back) == j);
+    // Spot checks of the struct itself, one per object.
+    CHECK(back.robots == 3);
+    CHECK(back.evolution.selection == embevo::SelectionScheme::centralized);
+    CHECK(back.evolution.initial_energy == 321.5);
+    CHECK(back.genotype.tau_init.hi == 2.0);
+    CHECK(back.task.mating_actions[6] == WheelPair{-100.0, -99.5});
+    CHECK(back.learning.traces == "accumulating");
+    CHECK_FALSE(back.learning.shaping);
+    CHECK(back.batteries.count == 5);
+    CHECK(back.robot.face.y == 0.001);
+    CHECK(back.run.seed == 18446744073709551615ULL);
+    // Angles of 12 significant digits in degrees come back exactly.
+    CHECK(back.vision.full_range_half_angle == c.vision.full_range_half_angle);
+    CHECK(back.vision.angle_noise_sd == c.vision.angle_noise_sd);
+    CHECK(back.infrared.half_angle == c.infrared.half_angle);
+  }
+
+  SECTION("an arbitrary angle in radians comes back to 12 significant digits") {
+    SurvivalConfig c;
+    c.infrared.half_angle = 0.5;  // 28.6478897565... deg
+    const SurvivalConfig back = read(write(c));
+    CHECK(back.infrared.half_angle == Approx(0.5).epsilon(1e-11));
+  }
+}
+
+TEST_CASE("SurvivalConfig: a partial file changes only the keys it gives", "[survival_config]") {
+  const json partial = json::parse(R"({"robots": 3, "vision": {"battery_range": 1.0},
+                                       "evolution": {"selection": "centralized"}, "learning": {}})");
+  const SurvivalConfig c = read(partial);
+  CHECK(c.robots == 3);
+  CHECK(c.vision.battery_range == 1.0);
+  CHECK(c.evolution.selection == embevo::SelectionScheme::centralized);
+  json expected = write(SurvivalConfig{});
+  expected["robots"] = 3;
+  expected["vision"]["battery_range"] = 1.0;
+  expected["evolution"]["selection"] = "centralized";
+  CHECK(write(c) == expected);
+
+  SECTION("read over a non-default base, the base's other values stay") {
+    SurvivalConfig base;
+    base.arena.width = 4.0;
+    base.infrared.half_angle = degrees(20.0);
+    const SurvivalConfig d = read(json::parse(R"({"arena": {"height": 3.0}})"), base);
+    CHECK(d.arena.width == 4.0);
+    CHECK(d.arena.height == 3.0);
+    CHECK(d.infrared.half_angle == base.infrared.half_angle);
+  }
+  SECTION("an empty object changes nothing") { CHECK(write(read(json::object())) == write(SurvivalConfig{})); }
+}
+
+TEST_CASE("SurvivalConfig: every bad value is one line naming the key", "[survival_config]") {
+  const auto check = [](const char* text, const std::string& key, const std::string& expected) {
+    const std::string message = read_error(json::parse(text));
+    INFO(text << " -> " << message);
+    CHECK(one_line(message));
+    CHECK_THAT(message, Catch::Contains(key));
+    CHECK_THAT(message, Catch::Contains(expected));
+  };
+  SECTION("unknown keys, with the full path") {
+    check(R"({"vision": {"fov": 70}})", "\"vision.fov\"", "unknown key");
+    check(R"({"robotz": 4})", "\"robotz\"", "unknown key");
+    check(R"({"evolution": {"agents": 4}})", "\"evolution.agents\"", "agents_per_robot");  // lists the known keys
+  }
+  SECTION("wrong types") {
+    check(R"({"robots": "four"})", "robots", "expected an integer");
+    check(R"({"robots": 4.0})", "robots", "expected an integer");
+    check(R"({"learning": {"shaping": 1}})", "learning.shaping", "true or false");
+    check(R"({"vision": {"battery_range": "far"}})", "vision.battery_range", "a number");
+    check(R"({"evolution": 3})", "evolution", "an object");
+    check(R"({"task": {"mating_action_0": [0]}})", "task.mating_action_0", "an array of 2 numbers");
+    check(R"({"run": {"seed": -1}})", "run.seed", "non-negative integer");
+    check(R"({"learning": {"traces": "dutch"}})", "learning.traces", "\"replacing_with_clearing\"");
+    check(R"({"evolution": {"selection": "central"}})", "evolution.selection", "\"centralized\"");
+  }
+  SECTION("out of range") {
+    check(R"({"evolution": {"mutation_probability": 1.5}})", "evolution.mutation_probability", "[0, 1]");
+    check(R"({"robots": 17})", "robots", "[1, 16]");
+    check(R"({"robots": 0})", "robots", "[1, 16]");
+    check(R"({"arena": {"batteries": 33}})", "arena.batteries", "[0, 32]");
+    check(R"({"vision": {"field_of_view_half_angle_deg": 200}})", "vision.field_of_view_half_angle_deg", "180");
+    check(R"({"task": {"foraging_action_1": [0, 2500]}})", "task.foraging_action_1", "2000");
+  }
+}
+
+TEST_CASE("SurvivalConfig: a greedy threshold of 0 is rejected when read, with its key",
+          "[survival_config]") {
+  // The learners' policy needs greedy_threshold > 0 (BoltzmannPolicy::set_greedy_threshold); the reader must
+  // reject 0 itself, naming the key, instead of letting the run fail later with a message that does not.
+  const std::string message = read_error(json::parse(R"({"learning": {"greedy_threshold": 0}})"));
+  CHECK_THAT(message, Catch::Contains("learning.greedy_threshold"));
+}
+
+TEST_CASE("merge_config_file: file errors are one line naming the file and the key", "[survival_config]") {
+  const ScratchDir dir("merge");
+  SECTION("a good file is applied over the given config") {
+    SurvivalConfig c;
+    c.arena.width = 3.0;
+    merge_config_file(c, dir.file("good.json", R"({"robots": 2, "evolution": {"generations": 9}})"));
+    CHECK(c.robots == 2);
+    CHECK(c.evolution.generations == 9);
+    CHECK(c.arena.width == 3.0);
+  }
+  SECTION("unknown key") {
+    const std::string f = dir.file("unknown.json", R"({"vision": {"fov": 70}})");
+    const std::string m = merge_error(f);
+    CHECK(one_line(m));
+    CHECK_THAT(m, Catch::StartsWith(f));
+    CHECK_THAT(m, Catch::Contains("\"vision.fov\""));
+  }
+  SECTION("wrong type and out of range") {
+    const std::string f = dir.file("type.json", R"({"run": {"threads": "many"}})");
+    CHECK_THAT(merge_error(f), Catch::StartsWith(f) && Catch::Contains("run.threads"));
+    const std::string g = dir.file("range.json", R"({"evolution": {"elite_fraction": -0.1}})");
+    CHECK_THAT(merge_error(g), Catch::StartsWith(g) && Catch::Contains("evolution.elite_fraction"));
+    CHECK(one_line(merge_error(g)));
+  }
+  SECTION("malformed JSON, over several lines") {
+    const std::string f = dir.file("malformed.json", "{\n  \"robots\": 4,\n  \"vision\": {\n}\n");
+    const std::string m = merge_error(f);
+    INFO(m);
+    CHECK(one_line(m));
+    CHECK_THAT(m, Catch::StartsWith(f) && Catch::Contains("malformed JSON"));
+  }
+  SECTION("not an object") {
+    const std::string f = dir.file("array.json", "[1, 2]");
+    CHECK_THAT(merge_error(f), Catch::StartsWith(f) && Catch::Contains("object"));
+  }
+  SECTION("missing file") {
+    const std::string f = (dir.path / "no_such_config.json").string();
+    const std::string m = merge_error(f);
+    CHECK(one_line(m));
+    CHECK_THAT(m, Catch::Contains(f));
+  }
+}
+
+TEST_CASE("parse_command_line: the file first, then the flags", "[survival_config]") {
+  const ScratchDir dir("cli");
+  const std::string file =
+      dir.file("c.json", R"({"evolution": {"generations": 100, "agents_per_robot": 9}, "robots": 3})");
+  const auto parse = [&](std::vector<std::string> args, SurvivalConfig& c) {
+    args.insert(args.begin(), "survival");
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    return parse_command_line(static_cast<int>(argv.size()), argv.data(), c, "usage\n",
+                              [](const std::string&, auto&&) { return false; });
+  };
+  SECTION("flags override the file whatever their order") {
+    SurvivalConfig c;
+    const auto o = parse({"--generations", "7", "--config", file, "--seed", "9", "--runs", "3", "--threads", "2",
+                          "--save-every", "0", "--selection", "both", "--out", "dir", "--quiet"},
+                         c);
+    CHECK(c.evolution.generations == 7);           // the flag, not the file's 100
+    CHECK(c.evolution.num_virtual_agents == 9);    // the file
+    CHECK(c.robots == 3);                          // the file
+    CHECK(c.run.seed == 9);
+    CHECK(c.run.runs == 3);
+    CHECK(c.run.threads == 2);
+    CHECK(c.run.save_every == 0);
+    CHECK(o.selections == std::vector<std::string>{"embodied", "centralized"});
+    CHECK(o.out == "dir");
+    CHECK(o.quiet);
+    CHECK(o.config_file == file);
+  }
+  SECTION("--agents") {
+    SurvivalConfig c;
+    (void)parse({"--agents", "3"}, c);
+    CHECK(c.evolution.num_virtual_agents == 3);
+  }
+  SECTION("errors name the flag") {
+    SurvivalConfig c;
+    CHECK_THROWS_WITH(parse({"--generations", "0"}, c), Catch::Contains("--generations"));
+    CHECK_THROWS_WITH(parse({"--runs", "two"}, c), Catch::Contains("--runs"));
+    CHECK_THROWS_WITH(parse({"--seed", "-3"}, c), Catch::Contains("--seed"));
+    CHECK_THROWS_WITH(parse({"--selection", "random"}, c), Catch::Contains("--selection"));
+    CHECK_THROWS_WITH(parse({"--frobnicate"}, c), Catch::Contains("--frobnicate"));
+    CHECK_THROWS_WITH(parse({"--out"}, c), Catch::Contains("--out"));
+    CHECK_THROWS_AS(parse({"--config", (dir.path / "missing.json").string()}, c), ConfigError);
+  }
+}

@@ -1,0 +1,152 @@
+# ctest tests that run the real programs (survival, transfer, analyze) on a tiny size and check their outputs
+# with tests/survival/compare_outputs.cmake. Include from tests/CMakeLists.txt:
+#   include(${CMAKE_CURRENT_SOURCE_DIR}/survival/programs.cmake)
+#
+# The programs are targets of examples/, which the top-level CMakeLists.txt adds after tests/, so when this
+# file is included they may not exist yet: the tests are then added at the end of the top-level directory
+# (cmake_language(DEFER)), and only if the programs are built (EMBEVO_BUILD_EXAMPLES=ON).
+#
+# Sizes (each program runs well under a second in Release):
+#   survival: --selection both --runs 2 --generations 2 --agents 3 -> 2 x 2 runs of 4 robots x 3 agents x 3 x 400
+#             steps per generation; outputs written with --threads 1 and --threads 2 must be byte-identical.
+#   transfer: --phase1 1 --phase2 1 --trials 2 --agents 2.
+#   analyze:  on the survival --threads 1 output.
+
+function(embevo_add_survival_program_tests)
+  if(NOT TARGET survival OR NOT TARGET transfer OR NOT TARGET analyze)
+    return()
+  endif()
+  set(script "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/compare_outputs.cmake")
+  set(dir "${PROJECT_BINARY_DIR}/tests/survival_programs")
+  set(tiny "--selection|both|--runs|2|--generations|2|--agents|3|--quiet")
+
+  foreach(threads 1 2)
+    add_test(NAME survival_program_threads${threads}
+      COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:survival>"
+        "-DARGS=${tiny}|--threads|${threads}|--out|${dir}/threads${threads}"
+        "-DCLEAN=${dir}/threads${threads}" "-DOUT=${dir}/threads${threads}"
+        "-DEXPECT_FILES=config.json|generations.csv|summary.json"
+        -P ${script})
+    set_tests_properties(survival_program_threads${threads} PROPERTIES FIXTURES_SETUP survival_program_out${threads})
+  endforeach()
+
+  # docs/OUTPUTS.md: "The same configuration and seed give byte-identical config.json, generations.csv,
+  # populations/*.json ... whatever --threads is". 2 schemes x 2 runs x 2 saved generations (1: a figure's
+  # generation; 2: the last) = 8 population files. config.json is compared in a test of its own.
+  add_test(NAME survival_program_outputs_do_not_depend_on_threads
+    COMMAND ${CMAKE_COMMAND} -DMODE=compare "-DA=${dir}/threads1" "-DB=${dir}/threads2"
+      "-DFILES=generations.csv" -DEXPECT_POPULATIONS=8 -P ${script})
+  add_test(NAME survival_program_config_json_does_not_depend_on_threads
+    COMMAND ${CMAKE_COMMAND} -DMODE=compare "-DA=${dir}/threads1" "-DB=${dir}/threads2"
+      "-DFILES=config.json" -DEXPECT_POPULATIONS=8 -P ${script})
+  set_tests_properties(survival_program_outputs_do_not_depend_on_threads
+    survival_program_config_json_does_not_depend_on_threads PROPERTIES
+    FIXTURES_REQUIRED "survival_program_out1;survival_program_out2")
+
+  # The written config.json is a valid --config file that reproduces the run: the same rows and populations.
+  add_test(NAME survival_program_config_json_reproduces_the_run
+    COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:survival>"
+      "-DARGS=--config|${dir}/threads1/config.json|--selection|both|--quiet|--out|${dir}/from_config_json"
+      "-DCLEAN=${dir}/from_config_json" "-DOUT=${dir}/from_config_json" "-DEXPECT_FILES=generations.csv"
+      -P ${script})
+  set_tests_properties(survival_program_config_json_reproduces_the_run PROPERTIES
+    FIXTURES_REQUIRED survival_program_out1 FIXTURES_SETUP survival_program_out_from_config)
+  add_test(NAME survival_program_config_json_reproduces_the_outputs
+    COMMAND ${CMAKE_COMMAND} -DMODE=compare "-DA=${dir}/threads1" "-DB=${dir}/from_config_json"
+      "-DFILES=generations.csv|config.json" -DEXPECT_POPULATIONS=8 -P ${script})
+  set_tests_properties(survival_program_config_json_reproduces_the_outputs PROPERTIES
+    FIXTURES_REQUIRED "survival_program_out1;survival_program_out_from_config")
+
+  # One row per scheme x run x generation: 1 header + 2 x 2 x 2 = 9 lines.
+  add_test(NAME survival_program_generations_csv
+    COMMAND ${CMAKE_COMMAND} -DMODE=csv "-DFILE=${dir}/threads1/generations.csv" -DLINES=9
+      "-DHEADER_PREFIX=run,selection,generation," -P ${script})
+  set_tests_properties(survival_program_generations_csv PROPERTIES FIXTURES_REQUIRED survival_program_out1)
+
+  # A bad --config: a non-zero exit, one line on stderr naming the file and the key, no output folder.
+  set(bad "${dir}/bad_config")
+  add_test(NAME survival_program_rejects_unknown_config_key
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
+      "-DCONFIG_FILE=${dir}/unknown_key.json" "-DCONFIG_TEXT={\"vision\": {\"fov\": 70}}"
+      "-DARGS=--config|${dir}/unknown_key.json|--out|${bad}|--quiet"
+      "-DEXPECT_IN_STDERR=${dir}/unknown_key.json|\"vision.fov\"" "-DNOT_CREATED=${bad}" -P ${script})
+  add_test(NAME survival_program_rejects_wrong_config_type
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
+      "-DCONFIG_FILE=${dir}/wrong_type.json" "-DCONFIG_TEXT={\"evolution\": {\"generations\": \"many\"}}"
+      "-DARGS=--config|${dir}/wrong_type.json|--out|${bad}|--quiet"
+      "-DEXPECT_IN_STDERR=${dir}/wrong_type.json|evolution.generations" "-DNOT_CREATED=${bad}" -P ${script})
+  add_test(NAME survival_program_rejects_missing_config_file
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
+      "-DARGS=--config|${dir}/no_such_config.json|--out|${bad}|--quiet"
+      "-DEXPECT_IN_STDERR=${dir}/no_such_config.json" "-DNOT_CREATED=${bad}" -P ${script})
+  add_test(NAME survival_program_rejects_bad_flag
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
+      "-DARGS=--generations|0|--out|${bad}" "-DEXPECT_IN_STDERR=--generations" "-DNOT_CREATED=${bad}"
+      -P ${script})
+  # Values that each key's range admits but the run cannot use must be rejected before anything is written
+  # (survival.cpp: "Validate the whole configuration before any long work starts").
+  add_test(NAME survival_program_rejects_zero_greedy_threshold_before_writing
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
+      "-DCONFIG_FILE=${dir}/zero_greedy.json" "-DCONFIG_TEXT={\"learning\": {\"greedy_threshold\": 0}}"
+      "-DARGS=--config|${dir}/zero_greedy.json|--out|${bad}|--quiet"
+      "-DEXPECT_IN_STDERR=greedy_threshold" "-DNOT_CREATED=${bad}" -P ${script})
+  add_test(NAME survival_program_rejects_initial_energy_above_max_before_writing
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
+      "-DCONFIG_FILE=${dir}/energy.json" "-DCONFIG_TEXT={\"evolution\": {\"initial_energy\": 600}}"
+      "-DARGS=--config|${dir}/energy.json|--out|${bad}|--quiet"
+      "-DEXPECT_IN_STDERR=initial_energy" "-DNOT_CREATED=${bad}" -P ${script})
+  # These share the scratch folder ${bad}: one at a time.
+  set_tests_properties(survival_program_rejects_unknown_config_key survival_program_rejects_wrong_config_type
+    survival_program_rejects_missing_config_file survival_program_rejects_bad_flag
+    survival_program_rejects_zero_greedy_threshold_before_writing
+    survival_program_rejects_initial_energy_above_max_before_writing PROPERTIES
+    RESOURCE_LOCK survival_program_bad_config)
+
+  # transfer: 1 header + 1 run x 2 shaping conditions x 2 trials x 2 robots = 9 lines.
+  add_test(NAME transfer_program
+    COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:transfer>"
+      "-DARGS=--phase1|1|--phase2|1|--trials|2|--agents|2|--quiet|--out|${dir}/transfer"
+      "-DCLEAN=${dir}/transfer" "-DOUT=${dir}/transfer"
+      "-DEXPECT_FILES=config.json|transfer.csv|transfer_summary.json" -P ${script})
+  set_tests_properties(transfer_program PROPERTIES FIXTURES_SETUP transfer_program_out)
+  add_test(NAME transfer_program_csv
+    COMMAND ${CMAKE_COMMAND} -DMODE=csv "-DFILE=${dir}/transfer/transfer.csv" -DLINES=9
+      "-DHEADER_PREFIX=run,trial,robot,shaping,matings,batteries,steps_lived" -P ${script})
+  set_tests_properties(transfer_program_csv PROPERTIES FIXTURES_REQUIRED transfer_program_out)
+
+  # analyze on the survival output: 2 schemes x 2 saved generations = 4 (selection, generation) groups.
+  add_test(NAME analyze_program
+    COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:analyze>" "-DARGS=${dir}/threads1"
+      "-DOUT=${dir}/threads1/analysis"
+      "-DEXPECT_FILES=fig5_selection_policy.csv|fig6_foraging_potential.csv|fig7_mating_potential.csv"
+      -P ${script})
+  set_tests_properties(analyze_program PROPERTIES FIXTURES_REQUIRED survival_program_out1
+    FIXTURES_SETUP analyze_program_out)
+  add_test(NAME analyze_program_rejects_a_folder_without_run
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:analyze>" "-DARGS=${dir}/no_such_run"
+      "-DEXPECT_IN_STDERR=${dir}/no_such_run" -P ${script})
+  # Figure 5, per group: S1 battery 0..120 cm (25) x robot 0..80 cm (17) = 425, S2 25 x 25 = 625, S3 25,
+  # S4 robot 0..120 cm 25, S5 robot 0..80 cm 17: 1117; 1 + 4 x 1117 = 4469 lines.
+  # Figure 6, per group: distance 0..120 cm (25) x angle -75..75 deg (31) = 775; 1 + 4 x 775 = 3101 lines.
+  # Figure 7, per group, the best run only: face 17 x 31 = 527 + tail LED 25 x 31 = 775 = 1302;
+  # 1 + 4 x 1302 = 5209 lines.
+  foreach(figure "fig5_selection_policy|4469|selection,generation,state_type,battery_cm,robot_cm,"
+                 "fig6_foraging_potential|3101|selection,generation,angle_deg,distance_cm,"
+                 "fig7_mating_potential|5209|selection,run,generation,target,angle_deg,distance_cm,")
+    string(REPLACE "|" ";" parts "${figure}")
+    list(GET parts 0 name)
+    list(GET parts 1 lines)
+    list(GET parts 2 header)
+    add_test(NAME analyze_program_${name}
+      COMMAND ${CMAKE_COMMAND} -DMODE=csv "-DFILE=${dir}/threads1/analysis/${name}.csv" -DLINES=${lines}
+        "-DHEADER_PREFIX=${header}" -P ${script})
+    set_tests_properties(analyze_program_${name} PROPERTIES FIXTURES_REQUIRED analyze_program_out)
+  endforeach()
+  # analyze writes into the threads1 folder, which the comparison reads (it does not look into analysis/).
+endfunction()
+
+if(TARGET survival)
+  embevo_add_survival_program_tests()
+else()
+  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL embevo_add_survival_program_tests)
+endif()
