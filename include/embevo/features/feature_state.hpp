@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 
 namespace embevo {
 
@@ -37,5 +39,20 @@ struct ActiveFeatures {
   [[nodiscard]] constexpr int size() const noexcept { return count; }
   [[nodiscard]] constexpr int operator[](int i) const noexcept { return index[static_cast<std::size_t>(i)]; }
 };
+
+namespace detail {
+
+// The checks the tile coder and the RBF potential share for their selector and special-state counts; `where`
+// names the component ("embevo::TileCoder: ").
+inline void check_selectors_and_specials(const std::string& where, int selectors, int specials) {
+  if (selectors < 1) {
+    throw std::invalid_argument(where + "Config::selectors must be >= 1 (got " + std::to_string(selectors) + ")");
+  }
+  if (specials < 0) {
+    throw std::invalid_argument(where + "Config::specials must be >= 0 (got " + std::to_string(specials) + ")");
+  }
+}
+
+}  // namespace detail
 
 }  // namespace embevo

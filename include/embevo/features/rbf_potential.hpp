@@ -66,14 +66,7 @@ class RbfPotential {
       throw std::invalid_argument(where + "Config::sigma must be finite and > 0 (got " + std::to_string(config.sigma) +
                                   ")");
     }
-    if (config.selectors < 1) {
-      throw std::invalid_argument(where + "Config::selectors must be >= 1 (got " + std::to_string(config.selectors) +
-                                  ")");
-    }
-    if (config.specials < 0) {
-      throw std::invalid_argument(where + "Config::specials must be >= 0 (got " + std::to_string(config.specials) +
-                                  ")");
-    }
+    detail::check_selectors_and_specials(where, config.selectors, config.specials);
     const std::int64_t total = per_selector * config.selectors + config.specials;
     if (total > std::numeric_limits<int>::max()) {
       throw std::invalid_argument(where + "Config gives more than INT_MAX parameters (got " + std::to_string(total) +

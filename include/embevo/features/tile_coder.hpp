@@ -68,14 +68,7 @@ class TileCoder {
         throw std::invalid_argument(where + "Config::tiles gives more than INT_MAX tiles per tiling");
       }
     }
-    if (config.selectors < 1) {
-      throw std::invalid_argument(where + "Config::selectors must be >= 1 (got " + std::to_string(config.selectors) +
-                                  ")");
-    }
-    if (config.specials < 0) {
-      throw std::invalid_argument(where + "Config::specials must be >= 0 (got " + std::to_string(config.specials) +
-                                  ")");
-    }
+    detail::check_selectors_and_specials(where, config.selectors, config.specials);
     if (config.offsets != TilingOffsets::uniform && config.offsets != TilingOffsets::asymmetric) {
       throw std::invalid_argument(where + "Config::offsets must be TilingOffsets::uniform or ::asymmetric");
     }
