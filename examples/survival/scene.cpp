@@ -1,6 +1,6 @@
 // scene: runs the survival world for a while under evolving agents and writes one snapshot of the arena as
 // JSON (robot poses, LEDs, what each robot sees, battery packs, the geometry), for scripts/plot_scene.py to
-// draw (docs/MODEL.md's picture). Usage: scene [--steps N] [--seed S] [--config FILE] [--out FILE.json]
+// draw (docs/MODEL.md's picture). Usage: scene [--steps N] [--seed S] [--config FILE] [--file FILE.json]
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/command_line.hpp"
 #include "survival/experiment/evolution_run.hpp"

@@ -152,7 +152,7 @@ class SurvivalWorld {
   [[nodiscard]] const Coder& mating_coder() const noexcept { return mating_coder_; }
   [[nodiscard]] const Potential& foraging_potential() const noexcept { return foraging_potential_; }
   [[nodiscard]] const Potential& mating_potential() const noexcept { return mating_potential_; }
-  // Re-senses robot r (after a test moved things by hand).
+  // Re-senses every robot (after a test moved robots or packs by hand).
   void refresh_senses() noexcept { sense_all(); }
 
   // Section 3.4's selector input for robot r under an agent with energy E.
