@@ -15,4 +15,6 @@ foreach(name components survival)
   # The survival headers are included as "survival/...".
   target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   target_link_libraries(bench_${name} PRIVATE embevo::embevo embevo_settings benchmark::benchmark Threads::Threads)
+  # arena_step_evolved reads the golden test's evolved population.
+  target_compile_definitions(bench_${name} PRIVATE EMBEVO_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests")
 endforeach()

@@ -4,14 +4,17 @@
 //   - arena_step: one EmbodiedEvolution::run_step(), i.e. one SurvivalWorld::step for all four robots under the
 //     agents the scheduler assigns (Algorithm 1 lines 8-18 around Algorithm 2 and 3), plus the scheduler's
 //     bookkeeping and, when a robot's generation ends, its turnover. One world step = 4 agent-steps.
-//   - run_evolution: a whole run (survival::run_evolution, the code the survival program runs) of a few
-//     generations, single thread, including setup and the recorder.
+//     From generation 0 (random genotypes), and from an evolved population (arena_step_evolved), whose agents
+//     live longer, keep longer trace lists and mate: the bulk of a 400-generation run looks like the latter.
+//   - run_evolution: a whole run (survival::run_evolution, the code the survival program runs), single thread,
+//     including setup and the recorder: 3 and 10 generations, and the paper's 400 (the figure of merit).
 //   - run_jobs: several independent runs on a pool of 1 or 2 threads (survival::run_jobs), wall-clock time.
 // The figure of merit is agent-steps per second (one agent-step = one 240 ms step of one robot under one virtual
 // agent), reported as the rate counter "agent_steps/s". A run of the paper's 400 generations is
 // 400 x 4 x 20 x 1200 = 38.4 M agent-steps (plus the steps of robots that finish early and keep running).
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/evolution_run.hpp"
+#include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
 #include "survival/task/survival_world.hpp"
 
@@ -21,6 +24,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -63,6 +67,28 @@ void arena_step(benchmark::State& state) {
 
 BENCHMARK(arena_step)->Unit(benchmark::kMicrosecond);
 
+// The same from the population that run 0 of seed 1 evolved in 400 generations (the golden test's
+// tests/survival/golden/evolved_population.json): about 4.5 reproductive matings per agent and generation.
+void arena_step_evolved(benchmark::State& state) {
+  const survival::SurvivalConfig config = paper_config(400);
+  const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
+  const survival::PopulationFile evolved = survival::read_population_file(
+      std::filesystem::path(EMBEVO_TESTS_DIR) / "survival" / "golden" / "evolved_population.json", layout.size());
+  survival::SurvivalWorld world(config, layout, survival::world_seed(survival::run_seed(kSeed, 0)));
+  embevo::EmbodiedEvolution<survival::SurvivalWorld> evolution(world, layout, config.evolution,
+                                                               survival::evolution_seed(survival::run_seed(kSeed, 0)));
+  evolution.set_population(evolved.genotypes);
+  const std::int64_t before = evolution.agent_steps();
+  for (auto _ : state) {
+    evolution.run_step();
+  }
+  benchmark::ClobberMemory();
+  state.SetItemsProcessed(state.iterations());  // world steps
+  report_agent_steps(state, evolution.agent_steps() - before);
+}
+
+BENCHMARK(arena_step_evolved)->Unit(benchmark::kMicrosecond);
+
 // ---------------------------------------------------------------------------------------------------------------
 // 5a. A whole run of `generations` generations on one thread. Every iteration repeats the same run (run 0 of
 // seed 1), so each does exactly the same work.
@@ -82,6 +108,8 @@ void run_evolution(benchmark::State& state) {
 // agents survive and mate (Section 4.1: a sustainable population after about 5 generations), closer to the bulk
 // of a 400-generation run.
 BENCHMARK(run_evolution)->ArgName("generations")->Arg(3)->Arg(10)->Unit(benchmark::kMillisecond);
+// The paper's run of 400 generations (issue 6's target: under 8 s), once per repetition.
+BENCHMARK(run_evolution)->ArgName("generations")->Arg(400)->Iterations(1)->Unit(benchmark::kSecond);
 
 // ---------------------------------------------------------------------------------------------------------------
 // 5b. `runs` independent runs of 3 generations each over a pool of `threads` threads. The work happens on

@@ -42,27 +42,12 @@ std::vector<Population> load_populations(const std::filesystem::path& dir, int g
   }
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(survival::read_file(f));
-      Population p;
-      p.selection = j.at("selection").get<std::string>();
-      p.run = j.at("run").get<int>();
-      p.generation = j.at("generation").get<int>();
-      double matings = 0.0;
-      for (const auto& a : j.at("agents")) {
-        p.genotypes.push_back(a.at("genotype").get<embevo::Genotype>());
-        matings += a.at("matings").get<double>();
-        if (static_cast<int>(p.genotypes.back().size()) != genes) {
-          throw ConfigError(f.string() + ": a genotype has " + std::to_string(p.genotypes.back().size()) +
-                            " genes, the configuration's layout " + std::to_string(genes));
-        }
-      }
-      p.matings_mean = p.genotypes.empty() ? 0.0 : matings / static_cast<double>(p.genotypes.size());
-      all.push_back(std::move(p));
-    } catch (const nlohmann::json::exception& e) {
-      throw ConfigError(f.string() + ": not a population file (" + std::string(e.what()) + ")");
-    }
+    survival::PopulationFile file = survival::read_population_file(f, genes);
+    Population p{file.selection, file.run, file.generation, std::move(file.genotypes), 0.0};
+    double matings = 0.0;
+    for (const int m : file.matings) matings += m;
+    p.matings_mean = p.genotypes.empty() ? 0.0 : matings / static_cast<double>(p.genotypes.size());
+    all.push_back(std::move(p));
   }
   return all;
 }

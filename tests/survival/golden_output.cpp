@@ -59,3 +59,29 @@ TEST_CASE("a fixed-seed run reproduces the golden generations.csv and final popu
     check_or_update(survival::population_file_name(r, last.generation), survival::population_json(last, r, layout));
   }
 }
+
+// The same guard late in evolution, where agents live long and mate often (long trace lists, offspring lists,
+// turnovers): the population that run 0 of seed 1 evolved in 400 generations of the paper's configuration
+// (golden/evolved_population.json) continued for two generations of both schemes.
+TEST_CASE("an evolved population continued for two generations reproduces the golden output") {
+  survival::SurvivalConfig config;  // the paper's settings
+  config.evolution.generations = 2;
+  config.run.seed = 2011;
+  config.run.save_every = 0;
+  const auto layout = embevo::paper_genotype_layout(config.genotype);
+  const survival::PopulationFile evolved =
+      survival::read_population_file(golden_dir / "evolved_population.json", layout.size());
+  REQUIRE(evolved.genotypes.size() ==
+          static_cast<std::size_t>(config.robots * config.evolution.num_virtual_agents));
+  std::string csv = survival::generations_csv_header();
+  for (const auto selection : {embevo::SelectionScheme::embodied, embevo::SelectionScheme::centralized}) {
+    config.evolution.selection = selection;
+    const survival::RunResult r = survival::run_evolution(config, 0, nullptr, evolved.genotypes);
+    survival::append_generation_rows(csv, r);
+    REQUIRE_FALSE(r.populations.empty());
+    const auto& last = r.populations.back();
+    check_or_update("evolved_" + survival::population_file_name(r, last.generation),
+                    survival::population_json(last, r, layout));
+  }
+  check_or_update("evolved_generations.csv", csv);
+}

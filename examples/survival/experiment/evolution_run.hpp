@@ -19,6 +19,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -214,8 +215,10 @@ inline std::uint64_t run_seed(std::uint64_t master, int run) {
 inline std::uint64_t world_seed(std::uint64_t run_seed_value) { return embevo::derive_seed(run_seed_value, 0); }
 inline std::uint64_t evolution_seed(std::uint64_t run_seed_value) { return embevo::derive_seed(run_seed_value, 1); }
 
-// Runs one evolutionary run to its last generation.
-inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgress* progress = nullptr) {
+// Runs one evolutionary run to its last generation. The first generation is random (Algorithm 1 line 1) unless
+// `initial_population` gives its N_sub x N_va genotypes (robot by robot), e.g. a population saved by another run.
+inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgress* progress = nullptr,
+                               std::span<const embevo::Genotype> initial_population = {}) {
   RunResult result;
   result.run = run;
   result.selection = config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized";
@@ -226,6 +229,7 @@ inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgres
   const auto start = std::chrono::steady_clock::now();
   embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
       world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
+  if (!initial_population.empty()) evolution.set_population(initial_population);
   evolution.run();
   result.agent_steps = evolution.agent_steps();
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -66,6 +66,38 @@ inline std::string population_json(const SavedPopulation& p, const RunResult& re
   return j.dump(1) + "\n";
 }
 
+// A population file read back (population_json's format): its run, selection and generation, and each agent's
+// genotype and matings. Throws ConfigError naming the file when it is not such a file or a genotype does not
+// have `genes` genes.
+struct PopulationFile {
+  std::string selection;
+  int run = 0;
+  int generation = 0;
+  std::vector<embevo::Genotype> genotypes;
+  std::vector<int> matings;  // per agent, in the order of genotypes
+};
+
+inline PopulationFile read_population_file(const std::filesystem::path& file, int genes) {
+  PopulationFile p;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(read_file(file));
+    p.selection = j.at("selection").get<std::string>();
+    p.run = j.at("run").get<int>();
+    p.generation = j.at("generation").get<int>();
+    for (const auto& a : j.at("agents")) {
+      p.genotypes.push_back(a.at("genotype").get<embevo::Genotype>());
+      p.matings.push_back(a.at("matings").get<int>());
+      if (static_cast<int>(p.genotypes.back().size()) != genes) {
+        throw ConfigError(file.string() + ": a genotype has " + std::to_string(p.genotypes.back().size()) +
+                          " genes, the configuration's layout " + std::to_string(genes));
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(file.string() + ": not a population file (" + std::string(e.what()) + ")");
+  }
+  return p;
+}
+
 inline std::string population_file_name(const RunResult& result, int generation) {
   char name[96];
   std::snprintf(name, sizeof name, "%s_run%03d_gen%04d.json", result.selection.c_str(), result.run, generation);
