@@ -117,6 +117,16 @@ class BatteryField {
   template <embevo::RandomEngine64 G>
   int capture(std::span<const Pose> robots, std::span<const std::uint8_t> magnet_on, std::span<int> captures_out,
               std::span<const int> order, const RobotGeometry& geometry, const ArenaConfig& arena, G& rng) {
+    return capture(robots, {}, magnet_on, captures_out, order, geometry, arena, rng);
+  }
+
+  // The same with each robot's heading unit vector (cos, sin) given (`directions`, one per robot; empty: computed
+  // here from the poses).
+  template <embevo::RandomEngine64 G>
+  int capture(std::span<const Pose> robots, std::span<const Vec2> directions, std::span<const std::uint8_t> magnet_on,
+              std::span<int> captures_out, std::span<const int> order, const RobotGeometry& geometry,
+              const ArenaConfig& arena, G& rng) {
+    assert(directions.empty() || directions.size() == robots.size());
     assert(magnet_on.size() == robots.size() && captures_out.size() == robots.size());
     assert(order.size() == robots.size() && robots.size() <= kMaxRobots);
     for (int& c : captures_out) c = 0;
@@ -126,7 +136,8 @@ class BatteryField {
       assert(i >= 0 && static_cast<std::size_t>(i) < robots.size());
       const auto robot = static_cast<std::size_t>(i);
       if (!magnet_on[robot]) continue;
-      const Vec2 jaw = robots[robot].to_world(geometry.jaw);
+      const Vec2 direction = directions.empty() ? robots[robot].heading_direction() : directions[robot];
+      const Vec2 jaw = robots[robot].to_world(geometry.jaw, direction);
       int closest = -1;
       double closest_d2 = reach;
       for (int j = 0; j < count(); ++j) {

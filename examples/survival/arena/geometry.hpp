@@ -37,11 +37,15 @@ struct Pose {
   double heading = 0.0;
 
   // A point given in this robot's frame (forward, left), in world coordinates.
-  [[nodiscard]] Vec2 to_world(Vec2 local) const noexcept {
-    const double c = std::cos(heading);
-    const double s = std::sin(heading);
+  [[nodiscard]] Vec2 to_world(Vec2 local) const noexcept { return to_world(local, heading_direction()); }
+  // The same with the heading's unit vector (cos, sin) given: the hot loop computes it once per step.
+  [[nodiscard]] Vec2 to_world(Vec2 local, Vec2 direction) const noexcept {
+    const double c = direction.x;
+    const double s = direction.y;
     return {position.x + c * local.x - s * local.y, position.y + s * local.x + c * local.y};
   }
+  // (cos heading, sin heading).
+  [[nodiscard]] Vec2 heading_direction() const noexcept { return {std::cos(heading), std::sin(heading)}; }
   // A world point in this robot's frame.
   [[nodiscard]] Vec2 to_local(Vec2 world) const noexcept {
     const Vec2 d = world - position;

@@ -57,21 +57,49 @@ inline constexpr double kStraightTurn = 1e-9;
 
 }  // namespace detail
 
-// One step's arc: a start pose and a command held for dt. Evaluates the pose at any fraction f in [0, 1] of the
-// step (the collision resolution bisects on f) at the cost of one sine/cosine pair: the start heading's sine and
-// cosine, and 2 v / omega, are computed once here.
-class StepArc {
- public:
-  StepArc(const Pose& start, WheelCommand command, double wheel_base_m, double dt_s) noexcept
-      : start_(start), cos0_(std::cos(start.heading)), sin0_(std::sin(start.heading)) {
+// What one command does in one step whatever the pose: the arc's length and turn, and the cosine and sine of
+// half the turn (the chord's direction relative to the start heading at the step's end). A robot's actions are
+// a small set, so the world computes these once per action instead of once per step.
+struct CommandArc {
+  double distance = 0.0;        // v dt (m), negative when driving backwards
+  double turn = 0.0;            // omega dt (rad), not wrapped
+  double twice_radius = 0.0;    // 2 v / omega, the chord's length per unit sin(half turn); 0 when straight
+  bool straight = true;         // |omega dt| < kStraightTurn: chord length v t
+  double cos_half_turn = 1.0;   // cos(turn / 2)
+  double sin_half_turn = 0.0;   // sin(turn / 2)
+
+  CommandArc() = default;
+  CommandArc(WheelCommand command, double wheel_base_m, double dt_s) noexcept {
     assert(std::isfinite(command.left) && std::isfinite(command.right));
     assert(wheel_base_m > 0.0 && dt_s >= 0.0);
     const BodyTwist twist = body_twist(command, wheel_base_m);
-    distance_ = twist.linear * dt_s;
-    turn_ = twist.angular * dt_s;
-    straight_ = std::abs(turn_) < detail::kStraightTurn;
-    twice_radius_ = straight_ ? 0.0 : 2.0 * distance_ / turn_;
+    distance = twist.linear * dt_s;
+    turn = twist.angular * dt_s;
+    straight = std::abs(turn) < detail::kStraightTurn;
+    twice_radius = straight ? 0.0 : 2.0 * distance / turn;
+    cos_half_turn = std::cos(0.5 * turn);
+    sin_half_turn = std::sin(0.5 * turn);
   }
+};
+
+// One step's arc: a start pose and a command held for dt. Evaluates the pose at any fraction f in [0, 1] of the
+// step (the collision resolution bisects on f) at the cost of one sine/cosine pair: the start heading's sine and
+// cosine, and 2 v / omega, are computed once here (or given: the start heading's unit vector and the command's
+// CommandArc, which the survival world computes once per step and once per action).
+class StepArc {
+ public:
+  StepArc(const Pose& start, WheelCommand command, double wheel_base_m, double dt_s) noexcept
+      : StepArc(start, start.heading_direction(), CommandArc(command, wheel_base_m, dt_s)) {}
+
+  // start_direction: (cos, sin) of start.heading.
+  StepArc(const Pose& start, Vec2 start_direction, const CommandArc& arc) noexcept
+      : start_(start),
+        cos0_(start_direction.x),
+        sin0_(start_direction.y),
+        distance_(arc.distance),
+        turn_(arc.turn),
+        twice_radius_(arc.twice_radius),
+        straight_(arc.straight) {}
 
   // Centre position after the fraction f of the step.
   [[nodiscard]] Vec2 position_at(double f) const noexcept {
@@ -110,10 +138,10 @@ class StepArc {
   Pose start_;
   double cos0_;
   double sin0_;
-  double distance_ = 0.0;
-  double turn_ = 0.0;
-  double twice_radius_ = 0.0;  // 2 v / omega, the chord's length per unit sin(half turn)
-  bool straight_ = true;       // |omega dt| < kStraightTurn: chord length v t
+  double distance_;
+  double turn_;
+  double twice_radius_;  // 2 v / omega, the chord's length per unit sin(half turn)
+  bool straight_;        // |omega dt| < kStraightTurn: chord length v t
 };
 
 // The pose after holding `command` for dt_s seconds from `pose` (exact arc, heading in (-pi, pi]).

@@ -15,7 +15,9 @@
 
 #include <embevo/random/distributions.hpp>
 
+#include <array>
 #include <cassert>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -52,9 +54,13 @@ struct InfraredPort {
   Vec2 direction;
 };
 
+// `direction`: (cos, sin) of pose.heading.
+inline InfraredPort infrared_port(const Pose& pose, Vec2 direction, const RobotGeometry& geometry) noexcept {
+  const Frame body{pose.position, direction.x, direction.y};
+  return {pose.position + body.rotate(geometry.ir_port), direction};
+}
 inline InfraredPort infrared_port(const Pose& pose, const RobotGeometry& geometry) noexcept {
-  const Frame body{pose.position, std::cos(pose.heading), std::sin(pose.heading)};
-  return {pose.position + body.rotate(geometry.ir_port), {body.cos_heading, body.sin_heading}};
+  return infrared_port(pose, pose.heading_direction(), geometry);
 }
 
 // Whether `to` lies in `from`'s cone: port-to-port distance <= range and angle from from's heading <= half
@@ -66,12 +72,13 @@ inline bool in_cone(const InfraredPort& from, Vec2 to, double range_squared, con
 }
 
 // Both robots inside each other's cone.
-inline bool mutually_in_range(const Pose& a, const Pose& b, const RobotGeometry& geometry, double range_squared,
+inline bool mutually_in_range(const InfraredPort& a, const InfraredPort& b, double range_squared,
                               const AngleBound& half_angle) noexcept {
-  const InfraredPort pa = infrared_port(a, geometry);
-  const InfraredPort pb = infrared_port(b, geometry);
-  return in_cone(pa, pb.position, range_squared, half_angle) && in_cone(pb, pa.position, range_squared, half_angle);
+  return in_cone(a, b.position, range_squared, half_angle) && in_cone(b, a.position, range_squared, half_angle);
 }
+
+// Most robots resolve_matings handles (its fixed buffers of IR ports).
+inline constexpr std::size_t kMaxMatingRobots = 16;
 
 }  // namespace detail
 
@@ -99,15 +106,42 @@ void resolve_matings(std::span<const Pose> before, std::span<const Pose> after,
                      std::span<const std::uint8_t> initiates, std::span<const std::uint8_t> receptive,
                      std::span<int> partner, const RobotGeometry& geometry, const InfraredConfig& c,
                      G& rng) noexcept {
+  resolve_matings(before, after, {}, {}, initiates, receptive, partner, geometry, c, rng);
+}
+
+// The same with the heading unit vectors (cos, sin) of the poses before and after given (one per robot each;
+// empty: computed here). At most detail::kMaxMatingRobots robots.
+template <embevo::RandomEngine64 G>
+void resolve_matings(std::span<const Pose> before, std::span<const Pose> after,
+                     std::span<const Vec2> before_directions, std::span<const Vec2> after_directions,
+                     std::span<const std::uint8_t> initiates, std::span<const std::uint8_t> receptive,
+                     std::span<int> partner, const RobotGeometry& geometry, const InfraredConfig& c,
+                     G& rng) noexcept {
   const std::size_t n = before.size();
   assert(after.size() == n && initiates.size() == n && receptive.size() == n && partner.size() == n);
+  assert(before_directions.empty() || before_directions.size() == n);
+  assert(after_directions.empty() || after_directions.size() == n);
+  assert(n <= detail::kMaxMatingRobots);
   constexpr int unpaired = -1;
   constexpr int gave_up = -2;  // an initiator that found no eligible partner (temporary mark)
   for (int& p : partner) p = unpaired;
 
+  const auto waiting = [&](std::size_t r) { return initiates[r] && receptive[r] && partner[r] == unpaired; };
+  bool any_initiator = false;
+  for (std::size_t r = 0; r < n; ++r) any_initiator |= waiting(r);
+  if (!any_initiator) return;  // most steps: no port, no cone computed
+
+  // Every robot's port before and after, and the cone, computed once.
+  std::array<detail::InfraredPort, detail::kMaxMatingRobots> ports_before;
+  std::array<detail::InfraredPort, detail::kMaxMatingRobots> ports_after;
+  for (std::size_t r = 0; r < n; ++r) {
+    ports_before[r] = before_directions.empty() ? detail::infrared_port(before[r], geometry)
+                                                : detail::infrared_port(before[r], before_directions[r], geometry);
+    ports_after[r] = after_directions.empty() ? detail::infrared_port(after[r], geometry)
+                                              : detail::infrared_port(after[r], after_directions[r], geometry);
+  }
   const double range_squared = c.range * c.range;
   const detail::AngleBound half_angle(c.half_angle);
-  const auto waiting = [&](std::size_t r) { return initiates[r] && receptive[r] && partner[r] == unpaired; };
 
   for (;;) {
     std::uint64_t remaining = 0;
@@ -126,16 +160,16 @@ void resolve_matings(std::span<const Pose> before, std::span<const Pose> after,
       --pick;
     }
 
-    const detail::InfraredPort port = detail::infrared_port(before[initiator], geometry);
+    const detail::InfraredPort& port = ports_before[initiator];
     double best_distance_squared = std::numeric_limits<double>::infinity();
     int best = gave_up;
     for (std::size_t q = 0; q < n; ++q) {
       if (q == initiator || !receptive[q] || partner[q] != unpaired) continue;
-      if (!detail::mutually_in_range(before[initiator], before[q], geometry, range_squared, half_angle) ||
-          !detail::mutually_in_range(after[initiator], after[q], geometry, range_squared, half_angle)) {
+      if (!detail::mutually_in_range(ports_before[initiator], ports_before[q], range_squared, half_angle) ||
+          !detail::mutually_in_range(ports_after[initiator], ports_after[q], range_squared, half_angle)) {
         continue;
       }
-      const double d2 = (detail::infrared_port(before[q], geometry).position - port.position).norm_squared();
+      const double d2 = (ports_before[q].position - port.position).norm_squared();
       if (d2 < best_distance_squared) {
         best_distance_squared = d2;
         best = static_cast<int>(q);

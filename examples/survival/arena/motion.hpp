@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
@@ -161,16 +162,19 @@ struct PathBlocker {
 // `poses`) as obstacles. Returns the fraction of the step it advanced: 1 when the whole arc is free (and for a
 // turn in place), otherwise the largest fraction, found by bisection, whose path up to it is free, so the
 // robot stops at contact, within 2^-iterations of the step. Precondition: the start pose is free.
-inline double move_robot(std::span<Pose> poses, std::size_t index, WheelCommand command,
+//
+// `command_arc` is CommandArc(command, geometry.wheel_base, arena.step_seconds) and `direction` the unit vector
+// (cos, sin) of the robot's heading: the survival world computes the first once per action and the second once
+// per step (the overload below computes both).
+inline double move_robot(std::span<Pose> poses, std::size_t index, const CommandArc& command_arc, Vec2 direction,
                          const RobotGeometry& geometry, const ArenaConfig& arena) noexcept {
   assert(index < poses.size() && poses.size() <= kMaxRobots);
   using Kind = detail::PathBlocker::Kind;
-  const BodyTwist twist = body_twist(command, geometry.wheel_base);
-  if (twist.linear * arena.step_seconds == 0.0) {  // a turn in place never changes the footprint
-    poses[index].heading = detail::add_angle(poses[index].heading, twist.angular * arena.step_seconds);
+  if (command_arc.distance == 0.0) {  // a turn in place never changes the footprint
+    poses[index].heading = detail::add_angle(poses[index].heading, command_arc.turn);
     return 1.0;
   }
-  const StepArc arc(poses[index], command, geometry.wheel_base, arena.step_seconds);
+  const StepArc arc(poses[index], direction, command_arc);
 
   // Collect what the path can reach: every point of the path lies within |v dt| of its start.
   const double r = geometry.body_radius;
@@ -197,7 +201,7 @@ inline double move_robot(std::span<Pose> poses, std::size_t index, WheelCommand 
   const std::span<const detail::PathBlocker> active(blockers.data(), count);
   for ([[maybe_unused]] const auto& b : active) assert(detail::clear_of(b, p0, b.graze_limit));
   if (active.empty()) {
-    poses[index] = arc.at(1.0);
+    poses[index] = {arc.position_at(1.0, command_arc.cos_half_turn, command_arc.sin_half_turn), arc.heading_at(1.0)};
     return 1.0;
   }
 
@@ -212,8 +216,9 @@ inline double move_robot(std::span<Pose> poses, std::size_t index, WheelCommand 
     for (const auto& b : active) free &= detail::clear_of(b, p, b.limit);
     return free;
   };
-  double cos_hi = std::cos(arc.half_turn_at(hi));
-  double sin_hi = std::sin(arc.half_turn_at(hi));
+  // At hi = 1 the half turn's cosine and sine are the command's.
+  double cos_hi = hi == 1.0 ? command_arc.cos_half_turn : std::cos(arc.half_turn_at(hi));
+  double sin_hi = hi == 1.0 ? command_arc.sin_half_turn : std::sin(arc.half_turn_at(hi));
   if (hi == 1.0 && end_is_free(1.0, cos_hi, sin_hi)) {
     poses[index] = {arc.position_at(1.0, cos_hi, sin_hi), arc.heading_at(1.0)};
     return 1.0;
@@ -221,7 +226,8 @@ inline double move_robot(std::span<Pose> poses, std::size_t index, WheelCommand 
   // A robot pressed against an obstacle: if the bisection's smallest probe, hi 2^-n, is blocked, every probe is
   // (the test is monotone below hi) and the bisection would end at 0. One test instead of n.
   const int iterations = arena.contact_bisection_iterations;
-  const double smallest = std::ldexp(hi, -iterations);
+  // hi 2^-iterations, exactly (iterations <= 64 and hi in (0, 1]: no subnormal), without ldexp's call.
+  const double smallest = hi * std::bit_cast<double>(static_cast<std::uint64_t>(1023 - iterations) << 52);
   if (!end_is_free(smallest, std::cos(arc.half_turn_at(smallest)), std::sin(arc.half_turn_at(smallest)))) return 0.0;
 
   // Bisection on the fraction. The chord direction at the midpoint bisects the directions at the ends, so the
@@ -257,6 +263,14 @@ inline double move_robot(std::span<Pose> poses, std::size_t index, WheelCommand 
   }
   poses[index] = {arc.position_at(lo, cos_lo, sin_lo), arc.heading_at(lo)};
   return lo;
+}
+
+// The same from the command: computes its CommandArc and the heading's cosine and sine.
+inline double move_robot(std::span<Pose> poses, std::size_t index, WheelCommand command,
+                         const RobotGeometry& geometry, const ArenaConfig& arena) noexcept {
+  assert(index < poses.size());
+  return move_robot(poses, index, CommandArc(command, geometry.wheel_base, arena.step_seconds),
+                    poses[index].heading_direction(), geometry, arena);
 }
 
 // One step for all robots: robot order[k] moves k-th, seeing robots order[0..k-1] at their new poses and the

@@ -230,10 +230,14 @@ struct BodyPoints {
   Vec2 tail_led;
 };
 
-[[nodiscard]] inline BodyPoints body_points(const Pose& pose, const RobotGeometry& geometry) noexcept {
-  const detail::Frame body{pose.position, std::cos(pose.heading), std::sin(pose.heading)};
-  return {pose.position, {body.cos_heading, body.sin_heading}, pose.position + body.rotate(geometry.camera),
+// `direction`: (cos, sin) of pose.heading, when the caller has it already.
+[[nodiscard]] inline BodyPoints body_points(const Pose& pose, Vec2 direction, const RobotGeometry& geometry) noexcept {
+  const detail::Frame body{pose.position, direction.x, direction.y};
+  return {pose.position, direction, pose.position + body.rotate(geometry.camera),
           pose.position + body.rotate(geometry.face), pose.position + body.rotate(geometry.tail_led)};
+}
+[[nodiscard]] inline BodyPoints body_points(const Pose& pose, const RobotGeometry& geometry) noexcept {
+  return body_points(pose, pose.heading_direction(), geometry);
 }
 
 namespace detail {

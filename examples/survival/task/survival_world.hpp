@@ -33,6 +33,7 @@
 #include <embevo/random/xoshiro256.hpp>
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -93,6 +94,13 @@ class SurvivalWorld {
     for (int r = 0; r < num_robots_; ++r) {
       robot_rng_[index(r)] = embevo::Rng(embevo::derive_seed(seed, static_cast<std::uint64_t>(r)));
     }
+    const auto arc = [&](const auto& wheels) {
+      return CommandArc(WheelCommand{wheels[0], wheels[1]}, config_.robot.wheel_base, config_.arena.step_seconds);
+    };
+    for (std::size_t a = 0; a < foraging_arcs_.size(); ++a) foraging_arcs_[a] = arc(config_.task.foraging_actions[a]);
+    for (std::size_t a = 0; a < mating_arcs_.size(); ++a) mating_arcs_[a] = arc(config_.task.mating_actions[a]);
+    idle_arc_ = CommandArc(WheelCommand{}, config_.robot.wheel_base, config_.arena.step_seconds);
+    direction_bits_.fill(~std::uint64_t{0});  // a NaN's bits, which no heading has: nothing computed yet
     for (int r = 0; r < num_robots_; ++r) {
       poses_[index(r)] = random_free_pose(std::span<const Pose>(poses_.data(), index(r)), config_.robot,
                                           config_.arena, world_rng_);
@@ -229,7 +237,7 @@ class SurvivalWorld {
       initiates_[i] = 0;
       magnet_on_[i] = 0;
       receptive_[i] = 0;
-      commands_[i] = WheelCommand{};
+      arcs_[i] = &idle_arc_;
       if (slot.agent == nullptr) continue;  // idle: stands still, answers nobody
       Agent& agent = *slot.agent;
       if (slot.first_step) agent.module_switch.begin_time_sharing();
@@ -244,35 +252,55 @@ class SurvivalWorld {
       if (m == foraging_module) {
         const auto in = reinitialize ? foraging_input(r, agent) : ModuleInput<ForagingLearner>{};
         agent.action = agent.foraging.begin_step(reinitialize, in.features, in.phi, rng);
-        const auto& a = config_.task.foraging_actions[static_cast<std::size_t>(agent.action)];
-        commands_[i] = WheelCommand{a[0], a[1]};
+        arcs_[i] = &foraging_arcs_[static_cast<std::size_t>(agent.action)];
         magnet_on_[i] = 1;  // Section 3.3: the magnet is on whenever the foraging module runs
       } else {
         const auto in = reinitialize ? mating_input(r, agent) : ModuleInput<MatingLearner>{};
         agent.action = agent.mating.begin_step(reinitialize, in.features, in.phi, rng);
-        const auto& a = config_.task.mating_actions[static_cast<std::size_t>(agent.action)];
-        commands_[i] = WheelCommand{a[0], a[1]};
+        arcs_[i] = &mating_arcs_[static_cast<std::size_t>(agent.action)];
         initiates_[i] = agent.action == kMatingAction ? 1 : 0;
       }
       receptive_[i] = agent.cooldown.active() ? 0 : 1;
     }
   }
 
-  // Step 2: all robots move; the order decides who gets contested space and is fresh every step.
+  // Step 2: all robots move (as move_robots does); the order decides who gets contested space and is fresh
+  // every step.
   void move() noexcept {
+    refresh_directions();
     before_ = poses_;
+    before_directions_ = directions_;
     fresh_order();
-    move_robots(mutable_poses(), std::span<const WheelCommand>(commands_.data(), index(num_robots_)), order(),
-                config_.robot, config_.arena);
+    for (const int r : order()) {
+      const std::size_t i = index(r);
+      (void)move_robot(mutable_poses(), i, *arcs_[i], directions_[i], config_.robot, config_.arena);
+    }
+    refresh_directions();
+  }
+
+  // Every robot's heading unit vector (cos, sin), recomputed only where the heading changed (a straight step
+  // keeps it), so that one step computes one sine and cosine per robot that turned; the move, the captures, the
+  // matings and the camera share it. The heading is compared bit for bit, so a pose set by hand is never stale.
+  void refresh_directions() noexcept {
+    for (std::size_t i = 0; i < index(num_robots_); ++i) {
+      const auto bits = std::bit_cast<std::uint64_t>(poses_[i].heading);
+      if (bits != direction_bits_[i]) {
+        directions_[i] = poses_[i].heading_direction();
+        direction_bits_[i] = bits;
+      }
+    }
   }
 
   // Step 3: captures, then matings; rewards, energy changes, cooldowns, LEDs.
   void events(std::span<Slot> slots) {
     const std::size_t n = index(num_robots_);
     fresh_order();
-    batteries_.capture(poses(), std::span<const std::uint8_t>(magnet_on_.data(), n),
+    batteries_.capture(poses(), std::span<const Vec2>(directions_.data(), n),
+                       std::span<const std::uint8_t>(magnet_on_.data(), n),
                        std::span<int>(captures_.data(), n), order(), config_.robot, config_.arena, world_rng_);
-    resolve_matings(std::span<const Pose>(before_.data(), n), poses(), std::span<const std::uint8_t>(initiates_.data(), n),
+    resolve_matings(std::span<const Pose>(before_.data(), n), poses(),
+                    std::span<const Vec2>(before_directions_.data(), n), std::span<const Vec2>(directions_.data(), n),
+                    std::span<const std::uint8_t>(initiates_.data(), n),
                     std::span<const std::uint8_t>(receptive_.data(), n), std::span<int>(partner_.data(), n),
                     config_.robot, config_.infrared, world_rng_);
     const TaskConfig& task = config_.task;
@@ -302,7 +330,8 @@ class SurvivalWorld {
   // LED) are computed once per step and shared by all observers.
   void sense_all() noexcept {
     const std::size_t n = index(num_robots_);
-    for (std::size_t i = 0; i < n; ++i) bodies_[i] = body_points(poses_[i], config_.robot);
+    refresh_directions();
+    for (std::size_t i = 0; i < n; ++i) bodies_[i] = body_points(poses_[i], directions_[i], config_.robot);
     for (std::size_t i = 0; i < n; ++i) {
       percepts_[i] = vision_.perceive(static_cast<int>(i), std::span<const BodyPoints>(bodies_.data(), n),
                                       std::span<const std::uint8_t>(led_on_.data(), n), batteries_.positions(),
@@ -366,9 +395,17 @@ class SurvivalWorld {
   std::array<int, kMaxRobots> partner_{};
   std::array<int, kMaxRobots> order_{};
   std::array<double, kMaxRobots> rewards_{};
-  std::array<WheelCommand, kMaxRobots> commands_{};
+  std::array<const CommandArc*, kMaxRobots> arcs_{};  // this step's action of each robot
+  std::array<CommandArc, kForagingActions> foraging_arcs_{};
+  std::array<CommandArc, kMatingActions> mating_arcs_{};
+  CommandArc idle_arc_{};
+  std::array<Vec2, kMaxRobots> directions_{};             // (cos, sin) of each robot's heading ...
+  std::array<std::uint64_t, kMaxRobots> direction_bits_{};  // ... of the heading with these bits
+  std::array<Vec2, kMaxRobots> before_directions_{};
 };
 
 static_assert(embevo::EmbodiedWorld<SurvivalWorld>);
+static_assert(std::tuple_size_v<decltype(TaskConfig::foraging_actions)> == kForagingActions &&
+              std::tuple_size_v<decltype(TaskConfig::mating_actions)> == kMatingActions);
 
 }  // namespace survival

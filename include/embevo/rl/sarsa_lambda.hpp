@@ -233,11 +233,17 @@ class SarsaLambda {
     if (decay == 1.0) return;  // 1·e = e exactly
     int k = 0;
     if (kind_ == TraceKind::replacing_with_clearing) {
-      while (k < active_count_) {
-        double& e = active_[static_cast<std::size_t>(k)].value;
-        e *= decay;
+      // The hot loop of the learner: a local pointer and count, so the stores to the list do not force the
+      // count to be reloaded (it changes only when a trace underflows to 0, which is rare).
+      TraceEntry* const entries = active_.data();
+      int count = active_count_;
+      while (k < count) {
+        const double e = entries[k].value * decay;
+        entries[k].value = e;
         if (e == 0.0) {
+          active_count_ = count;
           remove_active(k);
+          count = active_count_;
         } else {
           ++k;
         }
@@ -288,9 +294,13 @@ class SarsaLambda {
     const double step = rates_.alpha * delta / static_cast<double>(NumTilings);
     if (step == 0.0) return;  // Θ + 0·e = Θ
     if (kind_ == TraceKind::replacing_with_clearing) {
-      for (int k = 0; k < active_count_; ++k) {
-        const TraceEntry& entry = active_[static_cast<std::size_t>(k)];
-        theta_(entry.row, entry.action) += step * entry.value;
+      // Θ is row-major with NumActions columns: entry (row, action) is at row * NumActions + action.
+      double* const theta = theta_.data();
+      const TraceEntry* const entries = active_.data();
+      const int count = active_count_;
+      for (int k = 0; k < count; ++k) {
+        const TraceEntry& entry = entries[k];
+        theta[static_cast<std::ptrdiff_t>(entry.row) * NumActions + entry.action] += step * entry.value;
       }
     } else {
       for (int k = 0; k < active_count_; ++k) {
