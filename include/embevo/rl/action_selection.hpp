@@ -144,7 +144,9 @@ class BoltzmannPolicy {
     ActionValues<N> weight;
     double total = 0.0;  // accumulated in the order of the search below, so that u·W < W = the last cumulative
     for (int a = 0; a < N; ++a) {
-      weight[a] = std::exp((q[a] - q_max) / tau_);
+      // exp(0) = 1 exactly (C Annex F): the maximum's weight, and that of any action tied with it, needs no call.
+      const double exponent = (q[a] - q_max) / tau_;
+      weight[a] = exponent == 0.0 ? 1.0 : std::exp(exponent);
       total += weight[a];
     }
     const double target = uniform01(rng) * total;
