@@ -303,3 +303,41 @@ TEST_CASE("invalid battery parameters are rejected with a named error") {
   BatteryField crowded(c);
   CHECK_THROWS_AS(crowded.place_all({}, kGeometry, kArena, rng), std::runtime_error);
 }
+
+TEST_CASE("captures with the headings' (cos, sin) given are the same as from the poses") {
+  // Random scenes with packs placed near the jaws: the same captures, the same relocations, the same draws.
+  embevo::Rng scenes(77);
+  int captures = 0;
+  for (int k = 0; k < 500; ++k) {
+    std::array<Pose, 4> robots{};
+    for (std::size_t r = 0; r < robots.size(); ++r) {
+      robots[r] = Pose{{0.4 + 0.5 * static_cast<double>(r), 1.25}, embevo::uniform_real(scenes, -kPi, kPi)};
+    }
+    std::array<Vec2, 4> directions{};
+    for (std::size_t r = 0; r < robots.size(); ++r) directions[r] = robots[r].heading_direction();
+    BatteryField given(kTestConfig);
+    park_all(given);
+    for (int j = 0; j < 4; ++j) {
+      const Vec2 jaw = jaw_of(robots[static_cast<std::size_t>(j)]);
+      given.set_position(j, jaw + Vec2{embevo::uniform_real(scenes, -0.06, 0.06), embevo::uniform_real(scenes, -0.06, 0.06)});
+    }
+    BatteryField computed = given;
+    const std::array<std::uint8_t, 4> magnet{1, 1, 0, 1};
+    const std::array<int, 4> order{2, 0, 3, 1};
+    std::array<int, 4> out_given{};
+    std::array<int, 4> out_computed{};
+    embevo::Rng rng_given(static_cast<std::uint64_t>(k));
+    embevo::Rng rng_computed(static_cast<std::uint64_t>(k));
+    const int n_given = given.capture(robots, directions, magnet, out_given, order, kGeometry, kArena, rng_given);
+    const int n_computed = computed.capture(robots, magnet, out_computed, order, kGeometry, kArena, rng_computed);
+    REQUIRE(n_given == n_computed);
+    REQUIRE(out_given == out_computed);
+    for (int j = 0; j < given.count(); ++j) {
+      REQUIRE(given.position(j).x == computed.position(j).x);
+      REQUIRE(given.position(j).y == computed.position(j).y);
+    }
+    REQUIRE(rng_given() == rng_computed());
+    captures += n_given;
+  }
+  CHECK(captures > 300);
+}

@@ -213,3 +213,37 @@ TEST_CASE("every point of a step lies on its circle, tangent to the heading (ran
     REQUIRE(p.heading == Approx(survival::wrap_angle(s.heading + twist.angular * f * kStep)).margin(1e-14));
   }
 }
+
+TEST_CASE("CommandArc holds a command's arc whatever the pose, and StepArc built from it is the same arc") {
+  // (167, 250) mm/s on b = 0.12 m for 0.24 s: v = 0.2085 m/s, omega = 0.083 / 0.12 rad/s.
+  const survival::CommandArc arc({167, 250}, kWheelBase, kStep);
+  CHECK(arc.distance == Approx(0.2085 * 0.24).epsilon(1e-15));
+  CHECK(arc.turn == Approx(0.083 / 0.12 * 0.24).epsilon(1e-15));  // 0.166 rad
+  CHECK_FALSE(arc.straight);
+  CHECK(arc.twice_radius == Approx(2.0 * 0.2085 / (0.083 / 0.12)).epsilon(1e-14));
+  CHECK(arc.cos_half_turn == std::cos(0.5 * arc.turn));
+  CHECK(arc.sin_half_turn == std::sin(0.5 * arc.turn));
+
+  const survival::CommandArc straight({250, 250}, kWheelBase, kStep);
+  CHECK(straight.straight);
+  CHECK(straight.turn == 0.0);
+  CHECK(straight.twice_radius == 0.0);
+  CHECK(straight.cos_half_turn == 1.0);
+  CHECK(straight.sin_half_turn == 0.0);
+
+  // From a precomputed CommandArc and heading direction, every point of the step is bit for bit the same.
+  embevo::Rng rng(42);
+  const WheelCommand commands[] = {{167, 250}, {250, 250}, {-167, 167}, {250, 167}, {-250, -250}, {0, 0}};
+  for (int k = 0; k < 200; ++k) {
+    const Pose start{{embevo::uniform_real(rng, 0.2, 2.3), embevo::uniform_real(rng, 0.2, 2.3)},
+                     embevo::uniform_real(rng, -kPi, kPi)};
+    const WheelCommand c = commands[k % 6];
+    const StepArc direct(start, c, kWheelBase, kStep);
+    const StepArc cached(start, start.heading_direction(), survival::CommandArc(c, kWheelBase, kStep));
+    for (const double f : {0.0, 0.25, 0.5, 1.0}) {
+      CHECK(cached.position_at(f).x == direct.position_at(f).x);
+      CHECK(cached.position_at(f).y == direct.position_at(f).y);
+      CHECK(cached.heading_at(f) == direct.heading_at(f));
+    }
+  }
+}

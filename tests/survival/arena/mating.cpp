@@ -267,3 +267,44 @@ TEST_CASE("MatingCooldown: the primitive calls and the step count as a parameter
   CHECK_FALSE(MatingCooldown(0).active());
   CHECK_THROWS_WITH(MatingCooldown(-1), Catch::Matchers::Contains("steps"));
 }
+
+TEST_CASE("mating: with the headings' (cos, sin) given, the outcome and the draws are the same") {
+  // Random crowded scenes of 4 robots (within 1.2 m of each other, so many pairs are in range) with random
+  // initiators and receptiveness: resolving from precomputed heading vectors gives the same partners and
+  // leaves the rng in the same state as computing them from the poses.
+  embevo::Rng scenes(2024);
+  int matings = 0;
+  for (int k = 0; k < 2000; ++k) {
+    Scene s;
+    for (int r = 0; r < 4; ++r) {
+      // Turned roughly towards the scene's centre, so that many pairs face each other.
+      const Vec2 position{embevo::uniform_real(scenes, 1.0, 1.8), embevo::uniform_real(scenes, 1.0, 1.8)};
+      const Pose p{position, std::atan2(1.4 - position.y, 1.4 - position.x) + embevo::uniform_real(scenes, -0.7, 0.7)};
+      s.before.push_back(p);
+      s.after.push_back(Pose{p.position + Vec2{0.01, -0.01}, p.heading + 0.05});
+      s.initiates.push_back(embevo::bernoulli(scenes, 0.5) ? 1 : 0);
+      s.receptive.push_back(embevo::bernoulli(scenes, 0.8) ? 1 : 0);
+    }
+    std::vector<Vec2> before_directions;
+    std::vector<Vec2> after_directions;
+    for (int r = 0; r < 4; ++r) {
+      before_directions.push_back(s.before[static_cast<std::size_t>(r)].heading_direction());
+      after_directions.push_back(s.after[static_cast<std::size_t>(r)].heading_direction());
+    }
+    std::vector<int> given(4, 99);
+    embevo::Rng rng_given(static_cast<std::uint64_t>(k));
+    resolve_matings(std::span<const Pose>(s.before), std::span<const Pose>(s.after),
+                    std::span<const Vec2>(before_directions), std::span<const Vec2>(after_directions),
+                    std::span<const std::uint8_t>(s.initiates), std::span<const std::uint8_t>(s.receptive),
+                    std::span<int>(given), geometry, ir, rng_given);
+    REQUIRE(given == resolve(s, static_cast<std::uint64_t>(k)));
+    embevo::Rng rng_computed(static_cast<std::uint64_t>(k));
+    std::vector<int> computed(4, 99);
+    resolve_matings(std::span<const Pose>(s.before), std::span<const Pose>(s.after),
+                    std::span<const std::uint8_t>(s.initiates), std::span<const std::uint8_t>(s.receptive),
+                    std::span<int>(computed), geometry, ir, rng_computed);
+    REQUIRE(rng_given() == rng_computed());
+    for (const int p : given) matings += p >= 0 ? 1 : 0;
+  }
+  CHECK(matings > 400);  // the scenes do produce matings (2 per mating): the comparison is not vacuous
+}

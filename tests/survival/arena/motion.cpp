@@ -244,11 +244,22 @@ int random_walk(const ArenaConfig& arena, std::uint64_t seed, int steps) {
           if (j != k) REQUIRE(distance(p, stepwise[j].position) >= 2 * kR - 1e-9);
       }
     }
+    // And once more as the survival world moves them: from each command's CommandArc and each heading's
+    // (cos, sin), computed beforehand. All three must agree bit for bit.
+    std::array<Pose, N> precomputed = poses;
+    for (const int i : order) {
+      const auto k = static_cast<std::size_t>(i);
+      const survival::CommandArc arc(commands[k], kGeometry.wheel_base, arena.step_seconds);
+      (void)move_robot(precomputed, k, arc, precomputed[k].heading_direction(), kGeometry, arena);
+    }
     move_robots(poses, commands, order, kGeometry, arena);
     for (std::size_t i = 0; i < poses.size(); ++i) {
       REQUIRE(poses[i].position.x == stepwise[i].position.x);
       REQUIRE(poses[i].position.y == stepwise[i].position.y);
       REQUIRE(poses[i].heading == stepwise[i].heading);
+      REQUIRE(precomputed[i].position.x == poses[i].position.x);
+      REQUIRE(precomputed[i].position.y == poses[i].position.y);
+      REQUIRE(precomputed[i].heading == poses[i].heading);
     }
 
     bool contact = false;

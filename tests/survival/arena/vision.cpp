@@ -12,6 +12,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 using namespace survival;
 
@@ -540,4 +541,24 @@ TEST_CASE("invalid vision configurations are rejected, naming the parameter") {
   c = VisionConfig{};
   c.battery_range = std::numeric_limits<double>::infinity();
   CHECK(message_of(c).find("battery_range") != std::string::npos);
+}
+
+TEST_CASE("body_points from a given heading vector are the body points of the pose") {
+  embevo::Rng rng(3);
+  for (int k = 0; k < 100; ++k) {
+    const survival::Pose p{{embevo::uniform_real(rng, 0.2, 2.3), embevo::uniform_real(rng, 0.2, 2.3)},
+                           embevo::uniform_real(rng, -std::numbers::pi, std::numbers::pi)};
+    const survival::RobotGeometry g{};
+    const survival::BodyPoints direct = survival::body_points(p, g);
+    const survival::BodyPoints given = survival::body_points(p, {std::cos(p.heading), std::sin(p.heading)}, g);
+    for (const auto& [a, b] : {std::pair{direct.camera, given.camera}, std::pair{direct.face, given.face},
+                               std::pair{direct.tail_led, given.tail_led},
+                               std::pair{direct.heading_direction, given.heading_direction}}) {
+      CHECK(a.x == b.x);
+      CHECK(a.y == b.y);
+    }
+    // And the heading vector is (cos, sin) of the heading: the camera is 8 cm ahead of the centre.
+    CHECK(direct.camera.x == Approx(p.position.x + 0.08 * std::cos(p.heading)).margin(1e-15));
+    CHECK(direct.camera.y == Approx(p.position.y + 0.08 * std::sin(p.heading)).margin(1e-15));
+  }
 }
