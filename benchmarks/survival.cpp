@@ -112,10 +112,12 @@ BENCHMARK(run_evolution)->ArgName("generations")->Arg(3)->Arg(10)->Unit(benchmar
 BENCHMARK(run_evolution)->ArgName("generations")->Arg(400)->Iterations(1)->Unit(benchmark::kSecond);
 
 // ---------------------------------------------------------------------------------------------------------------
-// 5b. `runs` independent runs of 3 generations each over a pool of `threads` threads. The work happens on
+// 5b. `runs` independent runs of 10 generations each over a pool of `threads` threads. The work happens on
 // run_jobs' worker threads, so the time is wall-clock (UseRealTime) and agent_steps/s is the total throughput.
+// Runs differ in length (agent-steps), so with few runs per thread the last one finishes alone: 8 runs show the
+// scaling that a protocol of many runs gets.
 
-constexpr int kJobGenerations = 3;  // as run_evolution/generations:3 (run 0 is the same run, runs 1.. other seeds)
+constexpr int kJobGenerations = 10;  // as run_evolution/generations:10 (run 0 is the same run, runs 1.. other seeds)
 
 void run_jobs(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
@@ -136,8 +138,8 @@ BENCHMARK(run_jobs)
     ->ArgNames({"threads", "runs"})
     ->Args({1, 2})
     ->Args({2, 2})
-    ->Args({1, 4})
-    ->Args({2, 4})
+    ->Args({1, 8})
+    ->Args({2, 8})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

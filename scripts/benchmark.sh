@@ -8,7 +8,9 @@
 #   context) go to out/benchmarks/components.json and out/benchmarks/survival.json, and nproc, the CPU model and
 #   the load average before and after to out/benchmarks/machine.txt. Takes about 1-2 minutes.
 # Environment: BENCH_MIN_TIME (seconds per benchmark and repetition, default 0.3), BENCH_REPETITIONS (default 3;
-#   the table shows their mean, median, stddev and cv), JOBS (build parallelism, default nproc).
+#   the table shows their mean, median, stddev and cv), JOBS (build parallelism, default nproc), BENCH_CPU (a CPU
+#   number: the single-thread benchmarks run pinned to it with taskset, the thread-scaling ones unpinned; on a
+#   virtual machine whose vCPUs differ in speed this makes the single-thread figures repeatable).
 # Installs what the build needs and is missing (scripts/install-deps.sh, then libbenchmark-dev), through sudo when
 # not root. Google Benchmark's "Library was built as DEBUG" warning refers to Debian's build of the benchmark
 # library itself, not to embevo's code, which is compiled -O3 -DNDEBUG.
@@ -46,16 +48,30 @@ machine() {
 } >"$out/machine.txt"
 cat "$out/machine.txt"
 
-for name in components survival; do
+run() {  # run NAME OUTPUT [PREFIX...] -- [OPTIONS...]
+  local name=$1 output=$2
+  shift 2
+  local prefix=()
+  while [[ $1 != -- ]]; do prefix+=("$1"); shift; done
+  shift
   echo
-  "$build/benchmarks/bench_$name" \
+  "${prefix[@]}" "$build/benchmarks/bench_$name" \
     --benchmark_min_time="$min_time" \
     --benchmark_repetitions="$repetitions" \
     --benchmark_display_aggregates_only=true \
-    --benchmark_out="$out/$name.json" \
+    --benchmark_out="$out/$output.json" \
     --benchmark_out_format=json \
     "$@"
-done
+}
+if [[ -n ${BENCH_CPU:-} ]]; then
+  echo "single-thread benchmarks pinned to CPU $BENCH_CPU" | tee -a "$out/machine.txt"
+  run components components taskset -c "$BENCH_CPU" -- "$@"
+  run survival survival taskset -c "$BENCH_CPU" -- --benchmark_filter=-run_jobs "$@"
+  run survival survival_threads -- --benchmark_filter=run_jobs "$@"
+else
+  run components components -- "$@"
+  run survival survival -- "$@"
+fi
 
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out/machine.txt"
-echo "results: $out/components.json $out/survival.json $out/machine.txt"
+echo "results: $(ls "$out"/*.json | tr '\n' ' ')$out/machine.txt"

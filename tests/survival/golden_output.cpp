@@ -1,6 +1,7 @@
-// Golden output: a short fixed-seed run of both selection schemes must reproduce, byte for byte, the
-// generations.csv and last population stored in tests/survival/golden/. It guards every optimization of the
-// hot loop: the same seed must give the same outputs before and after. A deliberate change of the model
+// Golden output: a short fixed-seed run of both selection schemes from random genotypes, and an evolved
+// population continued for two generations, must reproduce, byte for byte, the generations.csv and last
+// populations stored in tests/survival/golden/. It guards every optimization of the hot loop: the same seed must
+// give the same outputs before and after. A deliberate change of the model
 // regenerates the files with  EMBEVO_UPDATE_GOLDEN=1 ./build/tests/test_survival_golden_output
 // (and the change is explained in the commit).
 #include "survival/config/survival_config.hpp"
