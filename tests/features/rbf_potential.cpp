@@ -5,8 +5,10 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -298,4 +300,30 @@ TEST_CASE("invalid configurations are rejected with a message naming the field")
   REQUIRE_THROWS_WITH(Potential2({{4, 3}, s, 0, 3}), Contains("selectors"));
   REQUIRE_THROWS_WITH(Potential2({{4, 3}, s, 1, -1}), Contains("specials"));
   REQUIRE_NOTHROW(Potential2(foraging_config()));
+}
+
+TEST_CASE("value() on the unrolled 2-D grids is bit for bit the general evaluation") {
+  // Every grid from 2 x 2 to 6 x 6 (those above 5 centres take the general loops), two selectors and the three
+  // special states, random parameters and states including clamped ones outside [0, 1]; sigma both the paper's
+  // and narrow (so that the `up` ratio underflows past 1e-100 and the second exponential is taken).
+  Rng rng(4);
+  for (const double sigma : {std::sqrt(2.0) / 4.0, 0.02}) {
+    for (int n0 = 2; n0 <= 6; ++n0) {
+      for (int n1 = 2; n1 <= 6; ++n1) {
+        const RbfPotential<2> p({{n0, n1}, sigma, 2, 3});
+        REQUIRE(p.unrolled() == (n0 <= 5 && n1 <= 5));
+        std::vector<double> v(static_cast<std::size_t>(p.num_parameters()));
+        for (double& x : v) x = embevo::uniform_real(rng, -2.0, 2.0);
+        for (int k = 0; k < 200; ++k) {
+          const State2 s = k % 10 == 9 ? State2::special_state(k % 3)
+                                       : State2::continuous({embevo::uniform_real(rng, -0.1, 1.1),
+                                                             embevo::uniform_real(rng, -0.1, 1.1)},
+                                                            k % 2);
+          const double fast = p.value(s, v);
+          const double general = p.value_general(s, v);
+          REQUIRE(std::bit_cast<std::uint64_t>(fast) == std::bit_cast<std::uint64_t>(general));
+        }
+      }
+    }
+  }
 }

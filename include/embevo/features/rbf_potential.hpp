@@ -10,6 +10,11 @@
 // Gaussian factorizes, exp(-|s - c|^2 / 2 sigma^2) = prod_d exp(-(x_d - c_{j_d})^2 / 2 sigma^2), and so does the
 // normalization, so phi_i = prod_d w_d[j_d] with w_d[j] = g_d[j] / sum_j' g_d[j']: D small exponential arrays.
 //
+// Evaluation: two-dimensional grids of 2..5 centres per dimension (the paper's 4 x 3 among them) are evaluated by
+// the same operations in the same order with the centre counts known at compile time, so that the short loops are
+// unrolled; the choice is made once, at construction, and the result is bit for bit that of the general loops
+// (value_general, kept for other grids and for the tests).
+//
 // Parameter layout of v (the genotype's shaping segment; docs/rbf_potential.md): selector block b = 0 ..
 // selectors-1 of P = prod_d n_d values, grid index i = sum_d j_d * prod_{e<d} n_e (dimension 0 fastest), at
 // v[b * P + i]; then special state k at v[selectors * P + k]. Paper: foraging 4 x 3 + 3 = 15, mating
@@ -83,6 +88,7 @@ class RbfPotential {
         centre_[d][static_cast<std::size_t>(j)] = n == 1 ? 0.5 : static_cast<double>(j) / static_cast<double>(n - 1);
       }
     }
+    if constexpr (D == 2) grid_value_ = unrolled_grid_value(config.centres[0], config.centres[1]);
   }
 
   [[nodiscard]] const Config& config() const noexcept { return config_; }
@@ -100,6 +106,20 @@ class RbfPotential {
 
   // Phi(s, v) of Eq. 9. v is a view of the caller's parameters (length num_parameters()), never copied.
   [[nodiscard]] double value(const State& s, std::span<const double> v) const noexcept {
+    assert(v.size() == static_cast<std::size_t>(num_parameters_) && "RbfPotential::value: v has the wrong length");
+    if (grid_value_ != nullptr && !s.is_special()) {
+      assert(s.selector >= 0 && s.selector < config_.selectors && "FeatureState::selector out of range");
+      return (this->*grid_value_)(s, v.data());
+    }
+    return value_general(s, v);
+  }
+
+  // Whether value() takes the unrolled evaluation (2-D grids of 2..5 centres per dimension).
+  [[nodiscard]] bool unrolled() const noexcept { return grid_value_ != nullptr; }
+
+  // The same by the general loops over the centres, whatever the grid (value() uses it for the grids it does
+  // not unroll; the tests compare the two).
+  [[nodiscard]] double value_general(const State& s, std::span<const double> v) const noexcept {
     assert(v.size() == static_cast<std::size_t>(num_parameters_) && "RbfPotential::value: v has the wrong length");
     if (s.is_special()) {
       assert(s.special < config_.specials && "FeatureState::special out of range for this RbfPotential");
@@ -211,6 +231,80 @@ class RbfPotential {
     }
   }
 
+  // value_general and dimension_weights for a 2-D grid of N0 x N1 centres (N0, N1 >= 2): the same operations in
+  // the same order, on arrays of the grid's size.
+  template <int N0, int N1>
+  double grid_value(const State& s, const double* v) const noexcept {
+    double w0[N0];
+    double w1[N1];
+    grid_weights<N0>(s.x[0], 0, w0);
+    grid_weights<N1>(s.x[1], 1, w1);
+    const double* block = v + static_cast<std::ptrdiff_t>(s.selector) * (N0 * N1);
+    double total = 0.0;
+    for (int j1 = 0; j1 < N1; ++j1) {
+      const double outer = 1.0 * w1[j1];  // the general loop's product over dimensions 1 .. D-1, from 1.0
+      double inner = 0.0;
+      for (int j0 = 0; j0 < N0; ++j0) inner += w0[j0] * block[j1 * N0 + j0];
+      total += outer * inner;
+    }
+    return total;
+  }
+
+  template <int N>
+  void grid_weights(double raw, std::size_t d, double* w) const noexcept {
+    assert(!std::isnan(raw) && "NaN input to RbfPotential");
+    const double x = raw > 0.0 ? (raw < 1.0 ? raw : 1.0) : 0.0;
+    const double h = spacing_[d];
+    const double step = step_factor_[d];
+    const int nearest = static_cast<int>(x * (N - 1) + 0.5);
+    const double a = x - centre_[d][static_cast<std::size_t>(nearest)];
+    const double up = std::exp((2.0 * a * h - h * h) * inv_two_sigma_sq_);
+    const double down = up > 1e-100 ? step / up : std::exp(-(2.0 * a * h + h * h) * inv_two_sigma_sq_);
+    w[nearest] = 1.0;
+    double sum = 1.0;
+    double ratio = up;
+    double g = 1.0;
+    for (int j = nearest + 1; j < N; ++j) {
+      g *= ratio;
+      w[j] = g;
+      sum += g;
+      ratio *= step;
+    }
+    ratio = down;
+    g = 1.0;
+    for (int j = nearest - 1; j >= 0; --j) {
+      g *= ratio;
+      w[j] = g;
+      sum += g;
+      ratio *= step;
+    }
+    const double inv_sum = 1.0 / sum;
+    for (int j = 0; j < N; ++j) w[j] *= inv_sum;
+  }
+
+  using GridValue = double (RbfPotential::*)(const State&, const double*) const noexcept;
+
+  // The unrolled evaluation of an n0 x n1 grid, or nullptr when the grid is not among those unrolled.
+  static GridValue unrolled_grid_value(int n0, int n1) noexcept {
+    return unrolled_grid_value_from<2>(n0, n1);
+  }
+  template <int N0>
+  static GridValue unrolled_grid_value_from(int n0, int n1) noexcept {
+    if constexpr (N0 > kMaxUnrolledCentres) {
+      return nullptr;
+    } else {
+      if (n0 != N0) return unrolled_grid_value_from<N0 + 1>(n0, n1);
+      switch (n1) {
+        case 2: return &RbfPotential::grid_value<N0, 2>;
+        case 3: return &RbfPotential::grid_value<N0, 3>;
+        case 4: return &RbfPotential::grid_value<N0, 4>;
+        case 5: return &RbfPotential::grid_value<N0, 5>;
+        default: return nullptr;
+      }
+    }
+  }
+  static constexpr int kMaxUnrolledCentres = 5;
+
   // Next grid index over dimensions 1 .. D-1 (dimension 1 fastest, matching the parameter layout).
   void advance(std::array<int, D>& j) const noexcept {
     for (std::size_t d = 1; d < D; ++d) {
@@ -226,6 +320,7 @@ class RbfPotential {
   std::array<double, D> spacing_{};      // h_d = 1 / (n_d - 1), the distance between neighbouring centres
   std::array<double, D> step_factor_{};  // exp(-2 h_d^2 k)
   std::array<std::array<double, max_centres_per_dimension>, D> centre_{};
+  GridValue grid_value_ = nullptr;  // set for the unrolled 2-D grids
 };
 
 }  // namespace embevo
