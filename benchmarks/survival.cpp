@@ -25,6 +25,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -50,12 +51,14 @@ void report_agent_steps(benchmark::State& state, std::int64_t agent_steps) {
 // genotypes) is outside the timed loop; the timed steps start at generation 0 (random genotypes) and run
 // through as many world steps as the time allows (a generation is 24000 world steps), turnovers included.
 
-void arena_step(benchmark::State& state) {
+// Times world steps of the paper's configuration (run 0 of seed 1), from `initial` genotypes (empty: random).
+void time_arena_steps(benchmark::State& state, std::span<const embevo::Genotype> initial) {
   const survival::SurvivalConfig config = paper_config(400);
   const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
   survival::SurvivalWorld world(config, layout, survival::world_seed(survival::run_seed(kSeed, 0)));
   embevo::EmbodiedEvolution<survival::SurvivalWorld> evolution(world, layout, config.evolution,
                                                                survival::evolution_seed(survival::run_seed(kSeed, 0)));
+  if (!initial.empty()) evolution.set_population(initial);
   const std::int64_t before = evolution.agent_steps();
   for (auto _ : state) {
     evolution.run_step();
@@ -65,26 +68,17 @@ void arena_step(benchmark::State& state) {
   report_agent_steps(state, evolution.agent_steps() - before);
 }
 
+void arena_step(benchmark::State& state) { time_arena_steps(state, {}); }
+
 BENCHMARK(arena_step)->Unit(benchmark::kMicrosecond);
 
 // The same from the population that run 0 of seed 1 evolved in 400 generations (the golden test's
 // tests/survival/golden/evolved_population.json): about 4.5 reproductive matings per agent and generation.
 void arena_step_evolved(benchmark::State& state) {
-  const survival::SurvivalConfig config = paper_config(400);
-  const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
   const survival::PopulationFile evolved = survival::read_population_file(
-      std::filesystem::path(EMBEVO_TESTS_DIR) / "survival" / "golden" / "evolved_population.json", layout.size());
-  survival::SurvivalWorld world(config, layout, survival::world_seed(survival::run_seed(kSeed, 0)));
-  embevo::EmbodiedEvolution<survival::SurvivalWorld> evolution(world, layout, config.evolution,
-                                                               survival::evolution_seed(survival::run_seed(kSeed, 0)));
-  evolution.set_population(evolved.genotypes);
-  const std::int64_t before = evolution.agent_steps();
-  for (auto _ : state) {
-    evolution.run_step();
-  }
-  benchmark::ClobberMemory();
-  state.SetItemsProcessed(state.iterations());  // world steps
-  report_agent_steps(state, evolution.agent_steps() - before);
+      std::filesystem::path(EMBEVO_TESTS_DIR) / "survival" / "golden" / "evolved_population.json",
+      embevo::paper_genotype_layout(paper_config(400).genotype).size());
+  time_arena_steps(state, evolved.genotypes);
 }
 
 BENCHMARK(arena_step_evolved)->Unit(benchmark::kMicrosecond);

@@ -108,6 +108,7 @@ class SurvivalWorld {
     }
     batteries_ = BatteryField(config_.batteries);
     batteries_.place_all(poses(), config_.robot, config_.arena, world_rng_);
+    refresh_directions();
     sense_all();
   }
 
@@ -161,7 +162,10 @@ class SurvivalWorld {
   [[nodiscard]] const Potential& foraging_potential() const noexcept { return foraging_potential_; }
   [[nodiscard]] const Potential& mating_potential() const noexcept { return mating_potential_; }
   // Re-senses every robot (after a test moved robots or packs by hand).
-  void refresh_senses() noexcept { sense_all(); }
+  void refresh_senses() noexcept {
+    refresh_directions();
+    sense_all();
+  }
 
   // Section 3.4's selector input for robot r under an agent with energy E.
   [[nodiscard]] Eigen::Matrix<double, 5, 1> selector_input(int r, double energy, double max_energy) const noexcept {
@@ -327,10 +331,10 @@ class SurvivalWorld {
   }
 
   // Step 4: every robot's camera and its not-visible memories. Each robot's body points (camera, face, tail
-  // LED) are computed once per step and shared by all observers.
+  // LED) are computed once per step and shared by all observers. The heading vectors must be current
+  // (refresh_directions: move() ends with it).
   void sense_all() noexcept {
     const std::size_t n = index(num_robots_);
-    refresh_directions();
     for (std::size_t i = 0; i < n; ++i) bodies_[i] = body_points(poses_[i], directions_[i], config_.robot);
     for (std::size_t i = 0; i < n; ++i) {
       percepts_[i] = vision_.perceive(static_cast<int>(i), std::span<const BodyPoints>(bodies_.data(), n),

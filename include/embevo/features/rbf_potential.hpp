@@ -186,59 +186,59 @@ class RbfPotential {
   //    a_j = x - c_j, changes by the constant factor exp(-2 h^2 k) from one j to the next. Walking outwards from
   //    j* then needs one exponential per dimension instead of n_d. Every factor is <= 1, so nothing overflows.
   void dimension_weights(const State& s, Weights& w) const noexcept {
-    for (std::size_t d = 0; d < D; ++d) {
-      const double raw = s.x[d];
-      assert(!std::isnan(raw) && "NaN input to RbfPotential");
-      // Clamp to [0, 1] like the tile coder; a NaN (with NDEBUG) becomes 0 instead of poisoning Phi.
-      const double x = raw > 0.0 ? (raw < 1.0 ? raw : 1.0) : 0.0;
-      const int n = config_.centres[d];
-      if (n == 1) {
-        w[d][0] = 1.0;
-        continue;
-      }
-      const double h = spacing_[d];
-      const double step = step_factor_[d];  // exp(-2 h^2 k)
-      const int nearest = static_cast<int>(x * (n - 1) + 0.5);  // round to nearest; x >= 0, so truncation works
-      const double a = x - centre_[d][static_cast<std::size_t>(nearest)];  // |a| <= h / 2
-      // First ratios up and down: exp((2 a h - h^2) k) and exp(-(2 a h + h^2) k) = exp(-2 h^2 k) / the first.
-      const double up = std::exp((2.0 * a * h - h * h) * inv_two_sigma_sq_);
-      // The quotient saves an exponential; when `up` is tiny (narrow sigma) it would lose precision or give 0/0.
-      const double down = up > 1e-100 ? step / up : std::exp(-(2.0 * a * h + h * h) * inv_two_sigma_sq_);
-      w[d][static_cast<std::size_t>(nearest)] = 1.0;
-      double sum = 1.0;
-      if (nearest + 1 < n) {  // upwards: g[j+1] = g[j] exp((2 a_j h - h^2) k)
-        double ratio = up;
-        double g = 1.0;
-        for (int j = nearest + 1; j < n; ++j) {
-          g *= ratio;
-          w[d][static_cast<std::size_t>(j)] = g;
-          sum += g;
-          ratio *= step;
-        }
-      }
-      if (nearest > 0) {  // downwards: g[j-1] = g[j] exp(-(2 a_j h + h^2) k)
-        double ratio = down;
-        double g = 1.0;
-        for (int j = nearest - 1; j >= 0; --j) {
-          g *= ratio;
-          w[d][static_cast<std::size_t>(j)] = g;
-          sum += g;
-          ratio *= step;
-        }
-      }
-      const double inv_sum = 1.0 / sum;  // sum >= 1
-      for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) w[d][j] *= inv_sum;
-    }
+    for (std::size_t d = 0; d < D; ++d) weights_along<0>(d, s.x[d], w[d].data());
   }
 
-  // value_general and dimension_weights for a 2-D grid of N0 x N1 centres (N0, N1 >= 2): the same operations in
-  // the same order, on arrays of the grid's size.
+  // w_d for one dimension d and input x_d = raw, into w[0 .. n_d - 1]. Count > 0 is n_d known at compile time (the
+  // unrolled grids); 0 reads it from the configuration. The operations are the same either way.
+  template <int Count>
+  void weights_along(std::size_t d, double raw, double* w) const noexcept {
+    assert(!std::isnan(raw) && "NaN input to RbfPotential");
+    // Clamp to [0, 1] like the tile coder; a NaN (with NDEBUG) becomes 0 instead of poisoning Phi.
+    const double x = raw > 0.0 ? (raw < 1.0 ? raw : 1.0) : 0.0;
+    const int n = Count > 0 ? Count : config_.centres[d];
+    if (n == 1) {
+      w[0] = 1.0;
+      return;
+    }
+    const double h = spacing_[d];
+    const double step = step_factor_[d];  // exp(-2 h^2 k)
+    const int nearest = static_cast<int>(x * (n - 1) + 0.5);  // round to nearest; x >= 0, so truncation works
+    const double a = x - centre_[d][static_cast<std::size_t>(nearest)];  // |a| <= h / 2
+    // First ratios up and down: exp((2 a h - h^2) k) and exp(-(2 a h + h^2) k) = exp(-2 h^2 k) / the first.
+    const double up = std::exp((2.0 * a * h - h * h) * inv_two_sigma_sq_);
+    // The quotient saves an exponential; when `up` is tiny (narrow sigma) it would lose precision or give 0/0.
+    const double down = up > 1e-100 ? step / up : std::exp(-(2.0 * a * h + h * h) * inv_two_sigma_sq_);
+    w[nearest] = 1.0;
+    double sum = 1.0;
+    double ratio = up;  // upwards: g[j+1] = g[j] exp((2 a_j h - h^2) k)
+    double g = 1.0;
+    for (int j = nearest + 1; j < n; ++j) {
+      g *= ratio;
+      w[j] = g;
+      sum += g;
+      ratio *= step;
+    }
+    ratio = down;  // downwards: g[j-1] = g[j] exp(-(2 a_j h + h^2) k)
+    g = 1.0;
+    for (int j = nearest - 1; j >= 0; --j) {
+      g *= ratio;
+      w[j] = g;
+      sum += g;
+      ratio *= step;
+    }
+    const double inv_sum = 1.0 / sum;  // sum >= 1
+    for (int j = 0; j < n; ++j) w[j] *= inv_sum;
+  }
+
+  // value_general for a 2-D grid of N0 x N1 centres: the same operations in the same order, on arrays of the
+  // grid's size.
   template <int N0, int N1>
   double grid_value(const State& s, const double* v) const noexcept {
     double w0[N0];
     double w1[N1];
-    grid_weights<N0>(s.x[0], 0, w0);
-    grid_weights<N1>(s.x[1], 1, w1);
+    weights_along<N0>(0, s.x[0], w0);
+    weights_along<N1>(1, s.x[1], w1);
     const double* block = v + static_cast<std::ptrdiff_t>(s.selector) * (N0 * N1);
     double total = 0.0;
     for (int j1 = 0; j1 < N1; ++j1) {
@@ -248,38 +248,6 @@ class RbfPotential {
       total += outer * inner;
     }
     return total;
-  }
-
-  template <int N>
-  void grid_weights(double raw, std::size_t d, double* w) const noexcept {
-    assert(!std::isnan(raw) && "NaN input to RbfPotential");
-    const double x = raw > 0.0 ? (raw < 1.0 ? raw : 1.0) : 0.0;
-    const double h = spacing_[d];
-    const double step = step_factor_[d];
-    const int nearest = static_cast<int>(x * (N - 1) + 0.5);
-    const double a = x - centre_[d][static_cast<std::size_t>(nearest)];
-    const double up = std::exp((2.0 * a * h - h * h) * inv_two_sigma_sq_);
-    const double down = up > 1e-100 ? step / up : std::exp(-(2.0 * a * h + h * h) * inv_two_sigma_sq_);
-    w[nearest] = 1.0;
-    double sum = 1.0;
-    double ratio = up;
-    double g = 1.0;
-    for (int j = nearest + 1; j < N; ++j) {
-      g *= ratio;
-      w[j] = g;
-      sum += g;
-      ratio *= step;
-    }
-    ratio = down;
-    g = 1.0;
-    for (int j = nearest - 1; j >= 0; --j) {
-      g *= ratio;
-      w[j] = g;
-      sum += g;
-      ratio *= step;
-    }
-    const double inv_sum = 1.0 / sum;
-    for (int j = 0; j < N; ++j) w[j] *= inv_sum;
   }
 
   using GridValue = double (RbfPotential::*)(const State&, const double*) const noexcept;
