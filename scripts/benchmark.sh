@@ -36,6 +36,7 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DEMBEVO_BUILD_BENCHMARK
 cmake --build "$build" --target bench_components bench_survival -j "$jobs"
 
 mkdir -p "$out"
+rm -f "$out"/*.json  # only this run's results
 machine() {
   echo "nproc: $(nproc)"
   echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
