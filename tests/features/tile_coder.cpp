@@ -213,6 +213,34 @@ TEST_CASE("special states give a single distinct feature each, after all tile bl
   CHECK(mating.active(s)[0] == 361);
 }
 
+TEST_CASE("SpecialTiles::per_tiling: a special state activates one feature in each tiling, after all blocks") {
+  PaperCoder::Config c = foraging_config();
+  c.special_tiles = embevo::SpecialTiles::per_tiling;
+  const PaperCoder foraging(c);
+  // 1 block of 3 tilings x 12 x 5 tiles = 180, then 3 special states x 3 tilings.
+  CHECK(foraging.num_features() == 189);
+  CHECK(foraging.special_width() == 3);
+  std::set<int> seen;
+  for (int k = 0; k < 3; ++k) {
+    const auto f = foraging.active(State2::special_state(k));
+    REQUIRE(f.size() == 3);
+    for (int j = 0; j < 3; ++j) {
+      CHECK(f[j] == 180 + 3 * k + j);
+      seen.insert(f[j]);
+    }
+  }
+  CHECK(seen.size() == 9);
+  CHECK(*seen.rbegin() == foraging.num_features() - 1);
+  // Continuous states are unchanged by the option.
+  const PaperCoder single(foraging_config());
+  const auto s = State2::continuous({0.5, 0.3});
+  CHECK(indices(foraging.active(s)) == indices(single.active(s)));
+  PaperCoder::Config m = mating_config();
+  m.special_tiles = embevo::SpecialTiles::per_tiling;
+  CHECK(PaperCoder(m).num_features() == 369);
+  CHECK(PaperCoder(m).active(State2::special_state(2))[0] == 366);
+}
+
 TEST_CASE("asymmetric offsets follow Sutton's displacement vector (1, 3, 5, ...)") {
   // N_t = 4, D = 2: o_{k,0} = (k * 1 mod 4)/4 = 0, 1/4, 1/2, 3/4; o_{k,1} = (k * 3 mod 4)/4 = 0, 3/4, 1/2, 1/4.
   const TileCoder<2, 4> coder({{2, 2}, 1, 0, TilingOffsets::asymmetric});
@@ -261,6 +289,8 @@ TEST_CASE("invalid configurations are rejected with a message naming the field")
   REQUIRE_THROWS_WITH(PaperCoder({{11, 4}, 0, 3, TilingOffsets::uniform}), Contains("selectors"));
   REQUIRE_THROWS_WITH(PaperCoder({{11, 4}, 1, -1, TilingOffsets::uniform}), Contains("specials"));
   REQUIRE_THROWS_WITH(PaperCoder({{11, 4}, 1, 3, static_cast<TilingOffsets>(7)}), Contains("offsets"));
+  REQUIRE_THROWS_WITH(PaperCoder({{11, 4}, 1, 3, TilingOffsets::uniform, static_cast<embevo::SpecialTiles>(5)}),
+                      Contains("special_tiles"));
   REQUIRE_THROWS_WITH(PaperCoder({{1 << 20, 1 << 20}, 1, 0, TilingOffsets::uniform}), Contains("INT_MAX"));
   REQUIRE_THROWS_WITH(PaperCoder({{1 << 14, 1 << 14}, 4, 0, TilingOffsets::uniform}), Contains("INT_MAX"));
   REQUIRE_NOTHROW(PaperCoder(foraging_config()));

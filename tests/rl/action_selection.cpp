@@ -314,3 +314,65 @@ TEST_CASE("default Boltzmann policy: tau = 1, greedy threshold 0.001") {
   CHECK(policy.greedy_threshold() == 0.001);
   CHECK(embevo::kDefaultGreedyThreshold == 0.001);
 }
+
+static_assert(embevo::MaskedActionPolicy<BoltzmannPolicy, 5>);
+static_assert(embevo::MaskedActionPolicy<GreedyPolicy, 7>);
+static_assert(embevo::MaskedActionPolicy<EpsilonGreedyPolicy, 3>);
+
+TEST_CASE("masked greedy: the maximum among the allowed actions, ties among them only") {
+  // Action 1 is the global maximum but disabled: 2 and 4 (3.0 each) tie among the allowed ones.
+  const ActionValues<5> q(1.0, 9.0, 3.0, 0.0, 3.0);
+  const embevo::ActionMask allowed = 0b11101;  // actions 0, 2, 3, 4
+  Rng rng(707);
+  const int n = 30000;
+  std::array<int, 5> counts{};
+  for (int i = 0; i < n; ++i) ++counts[static_cast<std::size_t>(embevo::greedy_action(q, rng, allowed))];
+  CHECK(counts[1] == 0);
+  CHECK(counts[0] == 0);
+  CHECK(counts[3] == 0);
+  const std::array<int, 2> tied{counts[2], counts[4]};
+  CHECK(chi_square(tied, {0.5, 0.5}, n) < 10.828);  // 1 df, 0.001 quantile
+  // A unique allowed maximum is returned without a draw, even below a disabled one.
+  const Rng before = rng;
+  CHECK(GreedyPolicy{}.select(ActionValues<3>(5.0, 1.0, 2.0), rng, embevo::ActionMask{0b110}) == 2);
+  CHECK(rng == before);
+  // Every bit set: the same choice and the same draws as the unmasked rule.
+  Rng a(808);
+  Rng b(808);
+  const ActionValues<5> ties = ActionValues<5>::Zero();
+  for (int i = 0; i < 200; ++i) REQUIRE(embevo::greedy_action(ties, a, embevo::all_actions) == embevo::greedy_action(ties, b));
+  CHECK(a == b);
+}
+
+TEST_CASE("masked softmax: Eq. 6 renormalized over the allowed actions (chi-square, fixed seed)") {
+  // tau = 1, q = (0, ln 2, ln 3) with action 2 disabled: P = (1, 2) / 3 over actions 0 and 1.
+  const ActionValues<3> q(0.0, std::log(2.0), std::log(3.0));
+  const BoltzmannPolicy policy(1.0);
+  Rng rng(909);
+  const int n = 60000;
+  std::array<int, 3> counts{};
+  for (int i = 0; i < n; ++i) ++counts[static_cast<std::size_t>(policy.select(q, rng, embevo::ActionMask{0b011}))];
+  CHECK(counts[2] == 0);
+  const std::array<int, 2> allowed{counts[0], counts[1]};
+  CHECK(chi_square(allowed, {1.0 / 3.0, 2.0 / 3.0}, n) < 10.828);
+  // Every bit set draws exactly as the unmasked policy.
+  Rng a(910);
+  Rng b(910);
+  for (int i = 0; i < 500; ++i) REQUIRE(policy.select(q, a, embevo::all_actions) == policy.select(q, b));
+  // Greedy regime (tau below the threshold): greedy among the allowed.
+  const BoltzmannPolicy cold(0.0);
+  CHECK(cold.select(q, rng, embevo::ActionMask{0b011}) == 1);
+}
+
+TEST_CASE("masked epsilon-greedy: the random action is uniform over the allowed ones") {
+  // eps = 1: always random; allowed {0, 3} of 4: each 1/2.
+  const EpsilonGreedyPolicy policy(1.0);
+  const ActionValues<4> q(0.0, 5.0, 1.0, 0.0);
+  Rng rng(911);
+  const int n = 40000;
+  std::array<int, 4> counts{};
+  for (int i = 0; i < n; ++i) ++counts[static_cast<std::size_t>(policy.select(q, rng, embevo::ActionMask{0b1001}))];
+  CHECK(counts[1] == 0);
+  CHECK(counts[2] == 0);
+  CHECK(chi_square(std::array<int, 2>{counts[0], counts[3]}, {0.5, 0.5}, n) < 10.828);
+}

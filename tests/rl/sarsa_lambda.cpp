@@ -298,6 +298,51 @@ TEST_CASE("line 23 divides by N_t even when a special state activates one featur
   CHECK(learner.weights().cwiseAbs().sum() == Approx(0.2).margin(kExact));
 }
 
+TEST_CASE("StepDivisor::active_features divides line 23's step by |I_s| of line 15's state") {
+  // N_t = 3. Step 1 from the special state {5} (one feature): α = 0.6, γ = 0, r = 1: δ = 1 and Θ(5,1) = 0.6·1/1.
+  // Step 2 from the continuous state {0, 1, 2}: r = 1, δ = 1 − 0 = 1 (γ = 0), the trace of (5,1) decayed to
+  // γλ·1 = 0, so only rows 0-2 of action 0 move, by 0.6·1/3 = 0.2 each.
+  SarsaLambda<2, 3, ScriptedPolicy> learner(7, TraceKind::replacing_with_clearing, ScriptedPolicy{{1, 0, 1}, 0, {}});
+  learner.set_rates({0.6, 0.0, 0.3});
+  learner.set_step_divisor(embevo::StepDivisor::active_features);
+  CHECK(learner.step_divisor() == embevo::StepDivisor::active_features);
+  Rng rng(3);
+  learner.begin_step(true, features<3>({5}), 0.0, rng);
+  learner.end_step(1.0, features<3>({0, 1, 2}), 0.0, rng);
+  CHECK(learner.theta(5, 1) == Approx(0.6).margin(kExact));
+  learner.begin_step(false, {}, 0.0, rng);
+  learner.end_step(1.0, features<3>({6}), 0.0, rng);
+  for (int i = 0; i < 3; ++i) CHECK(learner.theta(i, 0) == Approx(0.2).margin(kExact));
+  CHECK(learner.theta(5, 1) == Approx(0.6).margin(kExact));
+  CHECK(learner.weights().cwiseAbs().sum() == Approx(1.2).margin(kExact));
+  REQUIRE_THROWS_AS(learner.set_step_divisor(static_cast<embevo::StepDivisor>(9)), std::invalid_argument);
+}
+
+TEST_CASE("set_allowed_actions restricts lines 7 and 19 to the allowed actions") {
+  // Θ = 0 and a greedy policy: every action ties, so the choice is uniform over the allowed ones.
+  SarsaLambda<4, 1, embevo::GreedyPolicy> learner(3);
+  learner.set_rates({0.1, 0.9, 0.5});
+  learner.set_allowed_actions(0b1010);  // actions 1 and 3
+  CHECK(learner.allowed_actions() == 0b1010);
+  Rng rng(12);
+  std::array<int, 4> counts{};
+  for (int i = 0; i < 400; ++i) {
+    ++counts[static_cast<std::size_t>(learner.begin_step(true, features<1>({i % 3}), 0.0, rng))];
+    learner.end_step(0.0, features<1>({(i + 1) % 3}), 0.0, rng);
+    ++counts[static_cast<std::size_t>(learner.action())];
+  }
+  CHECK(counts[0] == 0);
+  CHECK(counts[2] == 0);
+  CHECK(counts[1] > 300);
+  CHECK(counts[3] > 300);
+  learner.set_allowed_actions(embevo::all_actions);
+  REQUIRE_THROWS_AS(learner.set_allowed_actions(0b10000), std::invalid_argument);  // no existing action allowed
+  // A policy that cannot restrict rejects a restriction but accepts "all".
+  SarsaLambda<2, 3, ScriptedPolicy> scripted(7, TraceKind::replacing_with_clearing, ScriptedPolicy{{0}, 0, {}});
+  REQUIRE_THROWS_AS(scripted.set_allowed_actions(0b01), std::invalid_argument);
+  REQUIRE_NOTHROW(scripted.set_allowed_actions(0b11));
+}
+
 TEST_CASE("module switch: begin_step(true) clears all traces and re-selects a; begin_step(false) keeps them") {
   // 6 features, N_t = 2, 3 actions; α = 0.5, γ = 0.8, λ = 0.5 (γλ = 0.4). Scripted actions 0, 1, 2, 1, 0.
   SarsaLambda<3, 2, ScriptedPolicy> learner(6, TraceKind::replacing_with_clearing,

@@ -16,7 +16,10 @@
 // Feature layout: selector block b (b = 0 .. selectors-1) holds N_t tilings of T = prod_d (n_d + 1) tiles, the
 // tile coordinates flattened with dimension 0 fastest:
 //     index = b * N_t * T + k * T + sum_d q_{k,d} * stride_d,   stride_0 = 1, stride_d = stride_{d-1} * (n_{d-1} + 1)
-// and special state k is the single feature selectors * N_t * T + k, after all blocks.
+// and special state k, after all blocks, is the single feature selectors * N_t * T + k (SpecialTiles::single, the
+// paper's "three tiles representing the three states") or, with SpecialTiles::per_tiling, the N_t features
+// selectors * N_t * T + k * N_t + j, one per tiling j, so that a special state's Q is a sum over N_t parameters
+// like every other state's and Algorithm 3's step alpha / N_t (line 23) moves it by alpha, as elsewhere.
 #pragma once
 
 #include <array>
@@ -35,6 +38,10 @@ namespace embevo {
 // How the tilings are displaced relative to one another (see the header comment for the formulas).
 enum class TilingOffsets { uniform, asymmetric };
 
+// How many features a special (discrete) state activates: one (the paper's Section 3.3, "three tiles
+// representing the three states"), or one in each tiling (every state then activates N_t features).
+enum class SpecialTiles { single, per_tiling };
+
 template <std::size_t D, std::size_t NumTilings>
 class TileCoder {
   static_assert(D >= 1, "TileCoder needs at least one continuous dimension");
@@ -51,8 +58,9 @@ class TileCoder {
   struct Config {
     std::array<int, D> tiles{};  // n_d, tiles per dimension in each tiling (paper: {11, 4}, angle and distance)
     int selectors = 1;           // separate tile sets, one per selector value (paper mating module: 2)
-    int specials = 0;            // extra discrete states, one feature each (paper: 3 not-visible states)
+    int specials = 0;            // extra discrete states (paper: 3 not-visible states)
     TilingOffsets offsets = TilingOffsets::uniform;
+    SpecialTiles special_tiles = SpecialTiles::single;  // features per special state: 1 (paper) or N_t
   };
 
   explicit TileCoder(const Config& config) : config_(config) {
@@ -72,8 +80,12 @@ class TileCoder {
     if (config.offsets != TilingOffsets::uniform && config.offsets != TilingOffsets::asymmetric) {
       throw std::invalid_argument(where + "Config::offsets must be TilingOffsets::uniform or ::asymmetric");
     }
+    if (config.special_tiles != SpecialTiles::single && config.special_tiles != SpecialTiles::per_tiling) {
+      throw std::invalid_argument(where + "Config::special_tiles must be SpecialTiles::single or ::per_tiling");
+    }
+    special_width_ = config.special_tiles == SpecialTiles::single ? 1 : static_cast<int>(NumTilings);
     const std::int64_t per_selector = per_tiling * static_cast<std::int64_t>(NumTilings);
-    const std::int64_t total = per_selector * config.selectors + config.specials;
+    const std::int64_t total = per_selector * config.selectors + std::int64_t{config.specials} * special_width_;
     if (total > std::numeric_limits<int>::max()) {
       throw std::invalid_argument(where + "Config gives more than INT_MAX features (selectors * tilings * tiles + "
                                           "specials = " + std::to_string(total) + ")");
@@ -102,27 +114,32 @@ class TileCoder {
   }
 
   [[nodiscard]] const Config& config() const noexcept { return config_; }
-  // n_t^m of Algorithm 3: selectors * N_t * prod_d (n_d + 1) + specials.
+  // n_t^m of Algorithm 3: selectors * N_t * prod_d (n_d + 1) + specials (times N_t with SpecialTiles::per_tiling).
   [[nodiscard]] int num_features() const noexcept { return num_features_; }
   // prod_d (n_d + 1): the tiles of one tiling, including the extra tile per dimension that the shift needs.
   [[nodiscard]] int tiles_per_tiling() const noexcept { return tiles_per_tiling_; }
   // N_t * tiles_per_tiling(): the features of one selector block.
   [[nodiscard]] int features_per_selector() const noexcept { return features_per_selector_; }
-  // The feature of special state k: first_special_feature() + k.
+  // The first feature of special state k: first_special_feature() + k * special_width(); its features are the
+  // special_width() consecutive ones from there.
   [[nodiscard]] int first_special_feature() const noexcept { return features_per_selector_ * config_.selectors; }
+  // Features per special state: 1, or N_t with SpecialTiles::per_tiling.
+  [[nodiscard]] int special_width() const noexcept { return special_width_; }
   // o_{k,d}, as a fraction of a tile.
   [[nodiscard]] double offset(std::size_t tiling, std::size_t dimension) const noexcept {
     assert(tiling < NumTilings && dimension < D);
     return offset_[tiling][dimension];
   }
 
-  // I_s: one feature per tiling for a continuous state (in tiling order), a single feature for a special state.
+  // I_s: one feature per tiling for a continuous state (in tiling order); for a special state its one feature,
+  // or its N_t features in tiling order (SpecialTiles::per_tiling).
   [[nodiscard]] Features active(const State& s) const noexcept {
     Features out;
     if (s.is_special()) {
       assert(s.special < config_.specials && "FeatureState::special out of range for this TileCoder");
-      out.index[0] = first_special_feature() + s.special;
-      out.count = 1;
+      const int first = first_special_feature() + s.special * special_width_;
+      for (int j = 0; j < special_width_; ++j) out.index[static_cast<std::size_t>(j)] = first + j;
+      out.count = special_width_;
       return out;
     }
     assert(s.selector >= 0 && s.selector < config_.selectors && "FeatureState::selector out of range");
@@ -152,6 +169,7 @@ class TileCoder {
   int tiles_per_tiling_ = 0;
   int features_per_selector_ = 0;
   int num_features_ = 0;
+  int special_width_ = 1;
   std::array<int, D> stride_{};
   std::array<double, D> scale_{};
   std::array<std::array<double, D>, NumTilings> offset_{};

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <concepts>
@@ -35,6 +36,32 @@ template <class P, int N>
 concept ActionPolicy = requires(P& policy, const ActionValues<N>& q, Rng& rng) {
   { policy.select(q, rng) } -> std::convertible_to<int>;
 };
+
+// The actions a policy may choose from: bit a set = action a allowed (at most 64 actions). Used when a task
+// disables an action for a while (the survival task's reading in which an agent in its post-mating cooldown
+// runs its mating module without the mating action, docs/MODEL.md).
+using ActionMask = std::uint64_t;
+inline constexpr ActionMask all_actions = ~ActionMask{0};
+
+// A policy that can also choose among a subset of the actions: select(q, rng, allowed) never returns an action
+// whose bit is clear, and with every bit set it returns what select(q, rng) returns, drawing the same.
+template <class P, int N>
+concept MaskedActionPolicy = ActionPolicy<P, N> && requires(P& policy, const ActionValues<N>& q, Rng& rng,
+                                                           ActionMask allowed) {
+  { policy.select(q, rng, allowed) } -> std::convertible_to<int>;
+};
+
+// Whether action a is allowed by the mask.
+[[nodiscard]] constexpr bool allowed_action(ActionMask allowed, int a) noexcept {
+  return ((allowed >> static_cast<unsigned>(a)) & 1U) != 0;
+}
+
+// The mask restricted to the first N actions (the actions that exist).
+template <int N>
+[[nodiscard]] constexpr ActionMask existing_actions(ActionMask allowed) noexcept {
+  static_assert(N > 0 && N <= 64, "ActionMask covers at most 64 actions");
+  return N == 64 ? allowed : allowed & ((ActionMask{1} << static_cast<unsigned>(N)) - 1);
+}
 
 namespace detail {
 
@@ -77,6 +104,36 @@ template <int N, RandomEngine64 G>
   }
 }
 
+// argmax over the allowed actions (at least one), with greedy_action's draw rule among them: nothing drawn if
+// the maximum is unique, else the k-th allowed maximum in increasing index, k = uniform_below(rng, count).
+template <int N, RandomEngine64 G>
+  requires(N > 0)
+[[nodiscard]] int greedy_action(const ActionValues<N>& q, G& rng, ActionMask allowed) noexcept {
+  assert(detail::all_finite(q) && "greedy_action: non-finite Q-value");
+  assert(existing_actions<N>(allowed) != 0 && "greedy_action: no action allowed");
+  int best_index = -1;
+  double best = 0.0;
+  int count = 0;
+  for (int a = 0; a < N; ++a) {
+    if (!allowed_action(allowed, a)) continue;
+    if (best_index < 0 || q[a] > best) {
+      best = q[a];
+      best_index = a;
+      count = 1;
+    } else if (q[a] == best) {
+      ++count;
+    }
+  }
+  if (count == 1) return best_index;
+  auto k = uniform_below(rng, static_cast<std::uint64_t>(count));
+  for (int a = best_index;; ++a) {
+    if (allowed_action(allowed, a) && q[a] == best) {
+      if (k == 0) return a;
+      --k;
+    }
+  }
+}
+
 // Eq. 6 for every action, for tests and analysis (select() does not call it). tau > 0.
 template <int N>
   requires(N > 0)
@@ -95,6 +152,11 @@ struct GreedyPolicy {
     requires(N > 0)
   [[nodiscard]] int select(const ActionValues<N>& q, G& rng) const noexcept {
     return greedy_action(q, rng);
+  }
+  template <int N, RandomEngine64 G>
+    requires(N > 0)
+  [[nodiscard]] int select(const ActionValues<N>& q, G& rng, ActionMask allowed) const noexcept {
+    return greedy_action(q, rng, allowed);
   }
 };
 
@@ -158,6 +220,35 @@ class BoltzmannPolicy {
     return arg_max;  // not reached (u < 1 gives u·W < W); a safe answer all the same
   }
 
+  // Eq. 6 over the allowed actions only (the others have probability 0), with the same draw rule; greedy among
+  // the allowed ones when τ < greedy_threshold.
+  template <int N, RandomEngine64 G>
+    requires(N > 0)
+  [[nodiscard]] int select(const ActionValues<N>& q, G& rng, ActionMask allowed) const noexcept {
+    if (is_greedy()) return greedy_action(q, rng, allowed);
+    assert(detail::all_finite(q) && "BoltzmannPolicy::select: non-finite Q-value");
+    assert(existing_actions<N>(allowed) != 0 && "BoltzmannPolicy::select: no action allowed");
+    int arg_max = -1;
+    for (int a = 0; a < N; ++a) {
+      if (allowed_action(allowed, a) && (arg_max < 0 || q[a] > q[arg_max])) arg_max = a;
+    }
+    const double q_max = q[arg_max];
+    ActionValues<N> weight;
+    double total = 0.0;
+    for (int a = 0; a < N; ++a) {
+      const double exponent = (q[a] - q_max) / tau_;
+      weight[a] = !allowed_action(allowed, a) ? 0.0 : exponent == 0.0 ? 1.0 : std::exp(exponent);
+      total += weight[a];
+    }
+    const double target = uniform01(rng) * total;
+    double cumulative = 0.0;
+    for (int a = 0; a < N; ++a) {
+      cumulative += weight[a];
+      if (target < cumulative) return a;
+    }
+    return arg_max;
+  }
+
  private:
   double tau_ = 1.0;
   double greedy_threshold_ = kDefaultGreedyThreshold;
@@ -184,6 +275,23 @@ class EpsilonGreedyPolicy {
   [[nodiscard]] int select(const ActionValues<N>& q, G& rng) const noexcept {
     if (bernoulli(rng, epsilon_)) return static_cast<int>(uniform_below(rng, static_cast<std::uint64_t>(N)));
     return greedy_action(q, rng);
+  }
+
+  // The same over the allowed actions: the random action is the k-th allowed one, k uniform over their count.
+  template <int N, RandomEngine64 G>
+    requires(N > 0)
+  [[nodiscard]] int select(const ActionValues<N>& q, G& rng, ActionMask allowed) const noexcept {
+    const ActionMask existing = existing_actions<N>(allowed);
+    assert(existing != 0 && "EpsilonGreedyPolicy::select: no action allowed");
+    if (bernoulli(rng, epsilon_)) {
+      auto k = uniform_below(rng, static_cast<std::uint64_t>(std::popcount(existing)));
+      for (int a = 0;; ++a) {
+        if (!allowed_action(existing, a)) continue;
+        if (k == 0) return a;
+        --k;
+      }
+    }
+    return greedy_action(q, rng, allowed);
   }
 
  private:

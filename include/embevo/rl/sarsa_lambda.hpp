@@ -37,6 +37,16 @@ enum class TraceKind {
   accumulating,             // e(s,a) = e(s,a) + 1, for comparison
 };
 
+// The divisor of Algorithm 3's step αδe/N_t (line 23). With tile coding every continuous state activates N_t
+// features, so dividing by N_t makes α the fraction of the TD error by which Q(s, a) moves. A state that
+// activates fewer features (the survival task's not-visible states, one tile each) then moves by α|I_s|/N_t;
+// `active_features` divides by |I_s| of the state whose action value the TD error measures (the s of line 15)
+// instead, so that every state's Q moves by α. The two agree whenever |I_s| = N_t.
+enum class StepDivisor {
+  tilings,          // N_t, Algorithm 3 line 23 as printed
+  active_features,  // |I_s| of line 15's state
+};
+
 // The metaparameters the update uses (Section 2.3.3; τ belongs to the policy). Each in [0, 1].
 struct LearningRates {
   double alpha;   // learning rate α (line 23)
@@ -82,6 +92,31 @@ class SarsaLambda {
   }
   [[nodiscard]] const LearningRates& rates() const noexcept { return rates_; }
 
+  // The divisor of line 23's step (default: N_t, as printed).
+  void set_step_divisor(StepDivisor divisor) {
+    if (divisor != StepDivisor::tilings && divisor != StepDivisor::active_features) {
+      throw std::invalid_argument("SarsaLambda: step divisor must be a StepDivisor enumerator");
+    }
+    divisor_ = divisor;
+  }
+  [[nodiscard]] StepDivisor step_divisor() const noexcept { return divisor_; }
+
+  // Restricts the actions that lines 7 and 19 may select from the next selection on (bit a: action a), until
+  // changed; all_actions (the default) restores the plain policy. At least one existing action must be allowed,
+  // and a restriction needs a policy that supports it (MaskedActionPolicy).
+  void set_allowed_actions(ActionMask allowed) {
+    if (existing_actions<NumActions>(allowed) == 0) {
+      throw std::invalid_argument("SarsaLambda: set_allowed_actions must allow at least one action");
+    }
+    if constexpr (!MaskedActionPolicy<Policy, NumActions>) {
+      if (existing_actions<NumActions>(allowed) != existing_actions<NumActions>(all_actions)) {
+        throw std::invalid_argument("SarsaLambda: this policy cannot restrict the actions");
+      }
+    }
+    allowed_ = allowed;
+  }
+  [[nodiscard]] ActionMask allowed_actions() const noexcept { return allowed_; }
+
   [[nodiscard]] Policy& policy() noexcept { return policy_; }
   [[nodiscard]] const Policy& policy() const noexcept { return policy_; }
 
@@ -109,7 +144,7 @@ class SarsaLambda {
       features_ = current;                                // lines 4-5: s, I_s
       phi_ = phi_current;
       const QVector q = q_values(features_);              // line 6: Q_s
-      action_ = policy_.select(q, rng);                   // line 7: a from the policy
+      action_ = select_action(q, rng);                    // line 7: a from the policy
       assert(action_ >= 0 && action_ < NumActions);
     }
     decay_traces(rates_.gamma * rates_.lambda);           // line 8: e ← γλe
@@ -125,13 +160,14 @@ class SarsaLambda {
     assert(phase_ == Phase::awaiting_end && "SarsaLambda: end_step without begin_step");
     assert(std::isfinite(reward) && valid(next) && std::isfinite(phi_next));
     double delta = reward - q_value(features_, action_) - phi_;  // line 15: δ ← r − Σ_{i∈I_s} Θ(i,a) − Φ(s)
+    const int active = features_.count;                           // |I_s| of line 15's s (StepDivisor)
     features_ = next;                                             // lines 16-17: s ← s', I_s
     phi_ = phi_next;
     const QVector q = q_values(features_);                        // line 18: Q_s
-    action_ = policy_.select(q, rng);                             // line 19: next a
+    action_ = select_action(q, rng);                              // line 19: next a
     assert(action_ >= 0 && action_ < NumActions);
     delta += rates_.gamma * (q[action_] + phi_);                  // line 20: δ ← δ + γ(Σ Θ(i,a) + Φ(s'))
-    update_weights(delta);                                        // lines 21-23
+    update_weights(delta, active);                                // lines 21-23
     phase_ = Phase::awaiting_begin;
   }
 
@@ -142,7 +178,7 @@ class SarsaLambda {
     assert(phase_ == Phase::awaiting_end && "SarsaLambda: end_episode without begin_step");
     assert(std::isfinite(reward));
     const double delta = reward - q_value(features_, action_) - phi_;
-    update_weights(delta);
+    update_weights(delta, features_.count);
     phase_ = Phase::no_state;
   }
 
@@ -210,6 +246,15 @@ class SarsaLambda {
       if (i < 0 || i >= num_features_) return false;
     }
     return true;
+  }
+
+  // Lines 7 and 19: the policy, restricted to the allowed actions when some are disabled.
+  template <RandomEngine64 G>
+  [[nodiscard]] int select_action(const QVector& q, G& rng) noexcept {
+    if constexpr (MaskedActionPolicy<Policy, NumActions>) {
+      if (allowed_ != all_actions) return policy_.select(q, rng, allowed_);
+    }
+    return policy_.select(q, rng);
   }
 
   [[nodiscard]] double q_value(const Features& s, int action) const noexcept {
@@ -288,10 +333,12 @@ class SarsaLambda {
     }
   }
 
-  // Lines 21-23: Θ(i,a') ← Θ(i,a') + αδe(i,a')/N_t for all i, a'; rows off the list have e = 0.
-  void update_weights(double delta) noexcept {
-    assert(std::isfinite(delta));
-    const double step = rates_.alpha * delta / static_cast<double>(NumTilings);
+  // Lines 21-23: Θ(i,a') ← Θ(i,a') + αδe(i,a')/N_t for all i, a'; rows off the list have e = 0. `active` is
+  // |I_s| of line 15's state, the divisor under StepDivisor::active_features.
+  void update_weights(double delta, int active) noexcept {
+    assert(std::isfinite(delta) && active > 0);
+    const double divisor = divisor_ == StepDivisor::tilings ? static_cast<double>(NumTilings) : active;
+    const double step = rates_.alpha * delta / divisor;
     if (step == 0.0) return;  // Θ + 0·e = Θ
     if (kind_ == TraceKind::replacing_with_clearing) {
       // Θ is row-major with NumActions columns: entry (row, action) is at row * NumActions + action.
@@ -340,6 +387,8 @@ class SarsaLambda {
   int action_ = 0;                           // a
   LearningRates rates_{0.0, 0.0, 0.0};
   bool rates_set_ = false;
+  StepDivisor divisor_ = StepDivisor::tilings;
+  ActionMask allowed_ = all_actions;
   TraceKind kind_;
   Policy policy_;
   Phase phase_ = Phase::no_state;
