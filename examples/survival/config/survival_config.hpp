@@ -3,6 +3,7 @@
 // resolved config.json.
 #pragma once
 
+#include "survival/arena/arena.hpp"
 #include "survival/arena/batteries.hpp"
 #include "survival/arena/geometry.hpp"
 #include "survival/arena/mating.hpp"
@@ -77,6 +78,11 @@ struct SurvivalConfig {
   EncoderConfig encoder{};
   RunConfig run{};
 };
+
+// The physical part of the configuration, what the arena is made of.
+inline ArenaSetup arena_setup(const SurvivalConfig& c) {
+  return ArenaSetup{c.robots, c.arena, c.batteries, c.robot, c.vision, c.infrared};
+}
 
 // The Section 5 variant: the smaller arena with two robots and six battery packs.
 inline SurvivalConfig small_arena(SurvivalConfig config) {

@@ -1,27 +1,20 @@
-// The survival task's world (Sections 3.1-3.4): N_sub Cyber Rodents and the battery packs in a walled arena.
-// It implements embevo::EmbodiedWorld, so the library's scheduler (Algorithm 1) runs it without knowing what an
-// arena is. One step() advances every robot by 240 ms under the agent that controls it:
+// The survival task's world (Sections 3.1-3.5): the arena (arena/arena.hpp: robots, packs, cameras, infrared)
+// under the virtual agents' two-layered controllers (Algorithm 2: the module selector of Section 3.4 over the
+// foraging and mating Sarsa(lambda) modules of Algorithm 3). It implements embevo::EmbodiedWorld, so the
+// library's scheduler (Algorithm 1) runs it without knowing what an arena is. One step() advances every robot
+// by 240 ms under the agent that controls it:
 //
 //   1. decide  — each controlled robot: selector input x (Section 3.4), module m (Algorithm 2 lines 2-7),
 //                the module's state, tiles and potential, and Algorithm 3 lines 2-13 give the action;
-//   2. move    — all robots together, in a fresh random order for the contested space (motion.hpp);
-//   3. events  — battery captures (magnet on while foraging), then matings judged on the poses before and
-//                after the move (mating.hpp); rewards, energy changes, cooldowns and tail LEDs;
-//   4. sense   — every robot's camera (with noise) and its not-visible memories;
+//   2. move    — the arena moves all robots together (motion.hpp);
+//   3. events  — the arena's battery captures and matings; rewards, energy changes, cooldowns and tail LEDs;
+//   4. sense   — the arena's cameras (with noise) and not-visible memories;
 //   5. learn   — each agent's learner finishes Algorithm 3 (lines 14-23) with the reward and the new state.
 //
-// No robot is favoured: the movement and capture orders are fresh random permutations every step, and mating
-// initiators are processed in random order. Each robot has its own random stream (sensor noise and action
-// selection of its agents); the world has one more for the orders and the battery relocation.
+// The agents on robot r draw their action selection from robot r's random stream (Arena::robot_rng).
 #pragma once
 
-#include "survival/arena/batteries.hpp"
-#include "survival/arena/geometry.hpp"
-#include "survival/arena/kinematics.hpp"
-#include "survival/arena/mating.hpp"
-#include "survival/arena/motion.hpp"
-#include "survival/arena/perception.hpp"
-#include "survival/arena/vision.hpp"
+#include "survival/arena/arena.hpp"
 #include "survival/config/survival_config.hpp"
 #include "survival/task/survival_agent.hpp"
 
@@ -29,11 +22,9 @@
 #include <embevo/evolution/world.hpp>
 #include <embevo/features/rbf_potential.hpp>
 #include <embevo/features/tile_coder.hpp>
-#include <embevo/random/distributions.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
 #include <array>
-#include <bit>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -66,11 +57,11 @@ class SurvivalWorld {
 
   SurvivalWorld(const SurvivalConfig& config, const embevo::GenotypeLayout& layout, std::uint64_t seed)
       : config_(config),
+        arena_(arena_setup(config), seed),
         foraging_coder_(coder_config(config.learning, 1)),
         mating_coder_(coder_config(config.learning, 2)),
         foraging_potential_(potential_config(config.learning, 1)),
         mating_potential_(potential_config(config.learning, 2)),
-        vision_(config.vision),
         traces_(detail::trace_kind(config.learning.traces)),
         w_(layout.segment(embevo::paper_segment::w)),
         v_foraging_(layout.segment(embevo::paper_segment::v_foraging)),
@@ -78,41 +69,16 @@ class SurvivalWorld {
         alpha_(layout.segment(embevo::paper_segment::alpha).offset),
         gamma_(layout.segment(embevo::paper_segment::gamma).offset),
         lambda_(layout.segment(embevo::paper_segment::lambda).offset),
-        tau_(layout.segment(embevo::paper_segment::tau).offset),
-        num_robots_(config.robots),
-        world_rng_(embevo::derive_seed(seed, static_cast<std::uint64_t>(kMaxRobots))) {
-    validate(config_.arena, config_.robot);
-    survival::validate(config_.vision);
+        tau_(layout.segment(embevo::paper_segment::tau).offset) {
     survival::validate(config_.encoder);
-    survival::validate(config_.infrared);
-    if (num_robots_ < 1 || num_robots_ > static_cast<int>(kMaxRobots)) {
-      throw std::invalid_argument("robots: expected 1.." + std::to_string(kMaxRobots));
-    }
     check_segment(w_, kSelectorInputs, "w");
     check_segment(v_foraging_, foraging_potential_.num_parameters(), "v_foraging");
     check_segment(v_mating_, mating_potential_.num_parameters(), "v_mating");
-    for (int r = 0; r < num_robots_; ++r) {
-      robot_rng_[index(r)] = embevo::Rng(embevo::derive_seed(seed, static_cast<std::uint64_t>(r)));
-    }
-    const auto arc = [&](const auto& wheels) {
-      return CommandArc(WheelCommand{wheels[0], wheels[1]}, config_.robot.wheel_base, config_.arena.step_seconds);
-    };
     for (std::size_t a = 0; a < foraging_arcs_.size(); ++a) foraging_arcs_[a] = arc(config_.task.foraging_actions[a]);
     for (std::size_t a = 0; a < mating_arcs_.size(); ++a) mating_arcs_[a] = arc(config_.task.mating_actions[a]);
-    idle_arc_ = CommandArc(WheelCommand{}, config_.robot.wheel_base, config_.arena.step_seconds);
-    direction_bits_.fill(~std::uint64_t{0});  // a NaN's bits, which no heading has: nothing computed yet
-    for (int r = 0; r < num_robots_; ++r) {
-      poses_[index(r)] = random_free_pose(std::span<const Pose>(poses_.data(), index(r)), config_.robot,
-                                          config_.arena, world_rng_);
-      led_on_[index(r)] = 1;
-    }
-    batteries_ = BatteryField(config_.batteries);
-    batteries_.place_all(poses(), config_.robot, config_.arena, world_rng_);
-    refresh_directions();
-    sense_all();
   }
 
-  [[nodiscard]] int num_robots() const noexcept { return num_robots_; }
+  [[nodiscard]] int num_robots() const noexcept { return arena_.num_robots(); }
 
   [[nodiscard]] Agent make_agent() const {
     Agent agent(ForagingLearner(foraging_coder_.num_features(), traces_),
@@ -143,40 +109,39 @@ class SurvivalWorld {
 
   void step(std::span<Slot> slots) {
     decide(slots);
-    move();
+    arena_.move();
     events(slots);
-    sense_all();
+    arena_.sense();
     learn(slots);
   }
 
   // --- observation, for tests, rendering and analysis ---
-  [[nodiscard]] std::span<const Pose> poses() const noexcept { return {poses_.data(), index(num_robots_)}; }
-  [[nodiscard]] std::span<Pose> mutable_poses() noexcept { return {poses_.data(), index(num_robots_)}; }
-  [[nodiscard]] const BatteryField& batteries() const noexcept { return batteries_; }
-  [[nodiscard]] BatteryField& mutable_batteries() noexcept { return batteries_; }
-  [[nodiscard]] bool tail_led_on(int r) const noexcept { return led_on_[index(r)] != 0; }
-  [[nodiscard]] const Percept& percept(int r) const noexcept { return percepts_[index(r)]; }
+  [[nodiscard]] const Arena& arena() const noexcept { return arena_; }
+  [[nodiscard]] Arena& mutable_arena() noexcept { return arena_; }
+  [[nodiscard]] std::span<const Pose> poses() const noexcept { return arena_.poses(); }
+  [[nodiscard]] std::span<Pose> mutable_poses() noexcept { return arena_.mutable_poses(); }
+  [[nodiscard]] const BatteryField& batteries() const noexcept { return arena_.batteries(); }
+  [[nodiscard]] BatteryField& mutable_batteries() noexcept { return arena_.mutable_batteries(); }
+  [[nodiscard]] bool tail_led_on(int r) const noexcept { return arena_.tail_led_on(r); }
+  [[nodiscard]] const Percept& percept(int r) const noexcept { return arena_.percept(r); }
   [[nodiscard]] const SurvivalConfig& config() const noexcept { return config_; }
   [[nodiscard]] const Coder& foraging_coder() const noexcept { return foraging_coder_; }
   [[nodiscard]] const Coder& mating_coder() const noexcept { return mating_coder_; }
   [[nodiscard]] const Potential& foraging_potential() const noexcept { return foraging_potential_; }
   [[nodiscard]] const Potential& mating_potential() const noexcept { return mating_potential_; }
   // Re-senses every robot (after a test moved robots or packs by hand).
-  void refresh_senses() noexcept {
-    refresh_directions();
-    sense_all();
-  }
+  void refresh_senses() noexcept { arena_.refresh_senses(); }
 
   // Section 3.4's selector input for robot r under an agent with energy E.
   [[nodiscard]] Eigen::Matrix<double, 5, 1> selector_input(int r, double energy, double max_energy) const noexcept {
-    return network_input(percepts_[index(r)], energy, max_energy, config_.encoder);
+    return network_input(arena_.percept(r), energy, max_energy, config_.encoder);
   }
   [[nodiscard]] embevo::FeatureState<2> foraging_state_of(int r) const noexcept {
-    return foraging_state(percepts_[index(r)].battery, battery_memory_[index(r)], config_.encoder);
+    return foraging_state(arena_.percept(r).battery, arena_.battery_memory(r), config_.encoder);
   }
   [[nodiscard]] embevo::FeatureState<2> mating_state_of(int r) const noexcept {
-    const Percept& p = percepts_[index(r)];
-    return mating_state(p.face, p.tail, robot_memory_[index(r)], config_.encoder);
+    const Percept& p = arena_.percept(r);
+    return mating_state(p.face, p.tail, arena_.robot_memory(r), config_.encoder);
   }
 
  private:
@@ -186,6 +151,10 @@ class SurvivalWorld {
   static void for_each_learner(Agent& agent, F&& f) {
     f(agent.foraging);
     f(agent.mating);
+  }
+
+  [[nodiscard]] CommandArc arc(const WheelPair& wheels) const noexcept {
+    return arena_.arc(WheelCommand{wheels[0], wheels[1]});
   }
 
   static Coder::Config coder_config(const LearningConfig& l, int selectors) {
@@ -233,91 +202,52 @@ class SurvivalWorld {
     return {mating_coder_.active(s), agent.shaping ? mating_potential_.value(s, agent.mating_potential) : 0.0};
   }
 
-  // Step 1: Algorithm 2 lines 2-8 and Algorithm 3 lines 2-13 for every controlled robot.
+  // Step 1: Algorithm 2 lines 2-8 and Algorithm 3 lines 2-13 for every controlled robot; the arena gets each
+  // robot's action, magnet, initiative and receptiveness.
   void decide(std::span<Slot> slots) noexcept {
-    for (int r = 0; r < num_robots_; ++r) {
-      const std::size_t i = index(r);
-      Slot& slot = slots[i];
-      initiates_[i] = 0;
-      magnet_on_[i] = 0;
-      receptive_[i] = 0;
-      arcs_[i] = &idle_arc_;
-      if (slot.agent == nullptr) continue;  // idle: stands still, answers nobody
+    for (int r = 0; r < num_robots(); ++r) {
+      Slot& slot = slots[index(r)];
+      if (slot.agent == nullptr) continue;  // idle: stands still, answers nobody (the arena's default)
       Agent& agent = *slot.agent;
       if (slot.first_step) agent.module_switch.begin_time_sharing();
       int m = agent.selector->select(selector_input(r, slot.energy, slot.max_energy));
       // Section 3.3: during the cooldown an agent cannot execute its mating behaviour.
       if (m == mating_module && agent.cooldown.active()) m = foraging_module;
       const bool reinitialize = agent.module_switch.select(m);
-      embevo::Rng& rng = robot_rng_[i];
+      embevo::Rng& rng = arena_.robot_rng(r);
       agent.module = m;
+      const bool receptive = !agent.cooldown.active();
       // The module's state is needed only when it (re)starts (Algorithm 3 lines 2-7); otherwise the learner
       // continues from the s' it stored at the end of the previous step.
       if (m == foraging_module) {
         const auto in = reinitialize ? foraging_input(r, agent) : ModuleInput<ForagingLearner>{};
         agent.action = agent.foraging.begin_step(reinitialize, in.features, in.phi, rng);
-        arcs_[i] = &foraging_arcs_[static_cast<std::size_t>(agent.action)];
-        magnet_on_[i] = 1;  // Section 3.3: the magnet is on whenever the foraging module runs
+        // Section 3.3: the magnet is on whenever the foraging module runs
+        arena_.command(r, foraging_arcs_[static_cast<std::size_t>(agent.action)], true, false, receptive);
       } else {
         const auto in = reinitialize ? mating_input(r, agent) : ModuleInput<MatingLearner>{};
         agent.action = agent.mating.begin_step(reinitialize, in.features, in.phi, rng);
-        arcs_[i] = &mating_arcs_[static_cast<std::size_t>(agent.action)];
-        initiates_[i] = agent.action == kMatingAction ? 1 : 0;
-      }
-      receptive_[i] = agent.cooldown.active() ? 0 : 1;
-    }
-  }
-
-  // Step 2: all robots move (as move_robots does); the order decides who gets contested space and is fresh
-  // every step.
-  void move() noexcept {
-    refresh_directions();
-    before_ = poses_;
-    before_directions_ = directions_;
-    fresh_order();
-    for (const int r : order()) {
-      const std::size_t i = index(r);
-      (void)move_robot(mutable_poses(), i, *arcs_[i], directions_[i], config_.robot, config_.arena);
-    }
-    refresh_directions();
-  }
-
-  // Every robot's heading unit vector (cos, sin), recomputed only where the heading changed (a straight step
-  // keeps it), so that one step computes one sine and cosine per robot that turned; the move, the captures, the
-  // matings and the camera share it. The heading is compared bit for bit, so a pose set by hand is never stale.
-  void refresh_directions() noexcept {
-    for (std::size_t i = 0; i < index(num_robots_); ++i) {
-      const auto bits = std::bit_cast<std::uint64_t>(poses_[i].heading);
-      if (bits != direction_bits_[i]) {
-        directions_[i] = poses_[i].heading_direction();
-        direction_bits_[i] = bits;
+        arena_.command(r, mating_arcs_[static_cast<std::size_t>(agent.action)], false, agent.action == kMatingAction,
+                       receptive);
       }
     }
   }
 
-  // Step 3: captures, then matings; rewards, energy changes, cooldowns, LEDs.
+  // Step 3 (after the move): captures, then matings; rewards, energy changes, cooldowns, LEDs.
   void events(std::span<Slot> slots) {
-    const std::size_t n = index(num_robots_);
-    fresh_order();
-    batteries_.capture(poses(), std::span<const Vec2>(directions_.data(), n),
-                       std::span<const std::uint8_t>(magnet_on_.data(), n),
-                       std::span<int>(captures_.data(), n), order(), config_.robot, config_.arena, world_rng_);
-    resolve_matings(std::span<const Pose>(before_.data(), n), poses(),
-                    std::span<const Vec2>(before_directions_.data(), n), std::span<const Vec2>(directions_.data(), n),
-                    std::span<const std::uint8_t>(initiates_.data(), n),
-                    std::span<const std::uint8_t>(receptive_.data(), n), std::span<int>(partner_.data(), n),
-                    config_.robot, config_.infrared, world_rng_);
+    arena_.resolve_events();
     const TaskConfig& task = config_.task;
-    for (int r = 0; r < num_robots_; ++r) {
+    for (int r = 0; r < num_robots(); ++r) {
       const std::size_t i = index(r);
       Slot& slot = slots[i];
       if (slot.agent == nullptr) {
-        led_on_[i] = 0;  // an idle robot shows no tail LED: it cannot mate (docs/MODEL.md)
+        arena_.set_tail_led(r, false);  // an idle robot shows no tail LED: it cannot mate (docs/MODEL.md)
         continue;
       }
       Agent& agent = *slot.agent;
-      const int captured = captures_[i];
-      const bool mated = partner_[i] >= 0;
+      const int captured = arena_.captured(r);
+      const int partner = arena_.partner(r);
+      const bool mated = partner >= 0;
       agent.cooldown.tick();
       if (captured > 0) agent.cooldown.on_battery_captured();
       if (mated) agent.cooldown.start();
@@ -325,54 +255,34 @@ class SurvivalWorld {
       slot.outcome.reward = rewards_[i];
       slot.outcome.energy_delta = -task.energy_per_step + task.battery_energy * captured;
       slot.outcome.task_events = captured;
-      slot.outcome.mating_partner = partner_[i];
-      led_on_[i] = agent.cooldown.active() ? 0 : 1;
-    }
-  }
-
-  // Step 4: every robot's camera and its not-visible memories. Each robot's body points (camera, face, tail
-  // LED) are computed once per step and shared by all observers. The heading vectors must be current
-  // (refresh_directions: move() ends with it).
-  void sense_all() noexcept {
-    const std::size_t n = index(num_robots_);
-    for (std::size_t i = 0; i < n; ++i) bodies_[i] = body_points(poses_[i], directions_[i], config_.robot);
-    for (std::size_t i = 0; i < n; ++i) {
-      percepts_[i] = vision_.perceive(static_cast<int>(i), std::span<const BodyPoints>(bodies_.data(), n),
-                                      std::span<const std::uint8_t>(led_on_.data(), n), batteries_.positions(),
-                                      config_.robot, robot_rng_[i]);
-      battery_memory_[i].update(percepts_[i].battery);
-      robot_memory_[i].update(mating_target(percepts_[i].face, percepts_[i].tail));
+      slot.outcome.mating_partner = partner;
+      arena_.set_tail_led(r, !agent.cooldown.active());
     }
   }
 
   // Step 5: Algorithm 3 lines 14-23 with the reward and the next state of the module that acted.
   void learn(std::span<Slot> slots) noexcept {
-    for (int r = 0; r < num_robots_; ++r) {
+    for (int r = 0; r < num_robots(); ++r) {
       const std::size_t i = index(r);
       if (slots[i].agent == nullptr) continue;
       Agent& agent = *slots[i].agent;
+      embevo::Rng& rng = arena_.robot_rng(r);
       if (agent.module == foraging_module) {
         const auto in = foraging_input(r, agent);
-        agent.foraging.end_step(rewards_[i], in.features, in.phi, robot_rng_[i]);
+        agent.foraging.end_step(rewards_[i], in.features, in.phi, rng);
       } else {
         const auto in = mating_input(r, agent);
-        agent.mating.end_step(rewards_[i], in.features, in.phi, robot_rng_[i]);
+        agent.mating.end_step(rewards_[i], in.features, in.phi, rng);
       }
     }
   }
 
-  void fresh_order() noexcept {
-    for (int r = 0; r < num_robots_; ++r) order_[index(r)] = r;
-    embevo::shuffle(order_.begin(), order_.begin() + num_robots_, world_rng_);
-  }
-  [[nodiscard]] std::span<const int> order() const noexcept { return {order_.data(), index(num_robots_)}; }
-
   SurvivalConfig config_;
+  Arena arena_;
   Coder foraging_coder_;
   Coder mating_coder_;
   Potential foraging_potential_;
   Potential mating_potential_;
-  Vision vision_;
   embevo::TraceKind traces_;
   embevo::Segment w_;
   embevo::Segment v_foraging_;
@@ -381,31 +291,9 @@ class SurvivalWorld {
   int gamma_;
   int lambda_;
   int tau_;
-  int num_robots_;
-  embevo::Rng world_rng_;
-  std::array<embevo::Rng, kMaxRobots> robot_rng_;
-  std::array<Pose, kMaxRobots> poses_{};
-  std::array<Pose, kMaxRobots> before_{};
-  BatteryField batteries_;
-  std::array<BodyPoints, kMaxRobots> bodies_{};
-  std::array<Percept, kMaxRobots> percepts_{};
-  std::array<TargetMemory, kMaxRobots> battery_memory_;
-  std::array<TargetMemory, kMaxRobots> robot_memory_;
-  std::array<std::uint8_t, kMaxRobots> led_on_{};
-  std::array<std::uint8_t, kMaxRobots> initiates_{};
-  std::array<std::uint8_t, kMaxRobots> receptive_{};
-  std::array<std::uint8_t, kMaxRobots> magnet_on_{};
-  std::array<int, kMaxRobots> captures_{};
-  std::array<int, kMaxRobots> partner_{};
-  std::array<int, kMaxRobots> order_{};
   std::array<double, kMaxRobots> rewards_{};
-  std::array<const CommandArc*, kMaxRobots> arcs_{};  // this step's action of each robot
   std::array<CommandArc, kForagingActions> foraging_arcs_{};
   std::array<CommandArc, kMatingActions> mating_arcs_{};
-  CommandArc idle_arc_{};
-  std::array<Vec2, kMaxRobots> directions_{};             // (cos, sin) of each robot's heading ...
-  std::array<std::uint64_t, kMaxRobots> direction_bits_{};  // ... of the heading with these bits
-  std::array<Vec2, kMaxRobots> before_directions_{};
 };
 
 static_assert(embevo::EmbodiedWorld<SurvivalWorld>);
