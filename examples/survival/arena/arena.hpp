@@ -45,6 +45,7 @@ struct ArenaSetup {
   RobotGeometry robot{};
   VisionConfig vision{};
   InfraredConfig infrared{};
+  MatingTargetRule mating_target = MatingTargetRule::face_first;  // what the robot memory follows (perception.hpp)
 };
 
 // The random stream indices a seed is split into: robot r's stream is derive_seed(seed, r), the arena's own
@@ -148,7 +149,7 @@ class Arena {
                                       std::span<const std::uint8_t>(led_on_.data(), n), batteries_.positions(),
                                       setup_.robot, robot_rng_[i]);
       battery_memory_[i].update(percepts_[i].battery);
-      robot_memory_[i].update(mating_target(percepts_[i].face, percepts_[i].tail));
+      robot_memory_[i].update(mating_target(percepts_[i].face, percepts_[i].tail, setup_.mating_target));
     }
   }
 

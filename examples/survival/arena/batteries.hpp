@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -37,7 +38,13 @@ struct BatteryConfig {
   int count = 8;                   // packs in the arena (Section 3.2; Section 5's hardware arena: 6)
   double radius = 0.04;            // m, footprint of a pack, used to keep new packs off robots and apart
   double capture_distance = 0.08;  // m, largest distance from the jaw point to a pack's centre for a capture
+  // rad: the pack's centre must also lie within this angle of the heading, seen from the robot's centre (the
+  // jaw opens forward). pi: no angular condition (any pack within capture_distance of the jaw point).
+  double capture_half_angle = std::numbers::pi;
   double wall_margin = 0.04;       // m, least distance from a pack's centre to a wall (= radius: inside the arena)
+  // m: a new pack's centre keeps at least this distance from every robot's centre (0: only its footprint must be
+  // off the bodies), so that a relocated pack can appear "away from the robots".
+  double relocation_clearance = 0.0;
   int max_placement_tries = 100000;  // rejection-sampling draws before a placement gives up
 };
 
@@ -52,8 +59,12 @@ class BatteryField {
       throw std::invalid_argument("BatteryConfig::radius must be a positive length (m)");
     if (!(std::isfinite(config.capture_distance) && config.capture_distance > 0.0))
       throw std::invalid_argument("BatteryConfig::capture_distance must be a positive length (m)");
+    if (!(config.capture_half_angle > 0.0 && config.capture_half_angle <= std::numbers::pi))
+      throw std::invalid_argument("BatteryConfig::capture_half_angle must be in (0, pi] rad");
     if (!(std::isfinite(config.wall_margin) && config.wall_margin >= 0.0))
       throw std::invalid_argument("BatteryConfig::wall_margin must be a non-negative length (m)");
+    if (!(std::isfinite(config.relocation_clearance) && config.relocation_clearance >= 0.0))
+      throw std::invalid_argument("BatteryConfig::relocation_clearance must be a non-negative length (m)");
     if (config.max_placement_tries < 1)
       throw std::invalid_argument("BatteryConfig::max_placement_tries must be at least 1");
   }
@@ -79,7 +90,7 @@ class BatteryField {
                              const ArenaConfig& arena, int packs_placed = kMaxBatteries) const noexcept {
     const double m = config_.wall_margin;
     if (p.x < m || p.x > arena.width - m || p.y < m || p.y > arena.height - m) return false;
-    const double off_body = geometry.body_radius + config_.radius;
+    const double off_body = std::max(geometry.body_radius + config_.radius, config_.relocation_clearance);
     const double off_jaw = config_.capture_distance;
     for (const Pose& robot : robots) {
       if ((p - robot.position).norm_squared() < off_body * off_body) return false;
@@ -131,6 +142,8 @@ class BatteryField {
     assert(order.size() == robots.size() && robots.size() <= kMaxRobots);
     for (int& c : captures_out) c = 0;
     const double reach = config_.capture_distance * config_.capture_distance;
+    const bool windowed = config_.capture_half_angle < std::numbers::pi;
+    const double cos_window = std::cos(config_.capture_half_angle);
     int total = 0;
     for (const int i : order) {
       assert(i >= 0 && static_cast<std::size_t>(i) < robots.size());
@@ -141,8 +154,9 @@ class BatteryField {
       int closest = -1;
       double closest_d2 = reach;
       for (int j = 0; j < count(); ++j) {
-        const double d2 = (positions_[static_cast<std::size_t>(j)] - jaw).norm_squared();
-        if (d2 <= closest_d2) {
+        const Vec2 pack = positions_[static_cast<std::size_t>(j)];
+        const double d2 = (pack - jaw).norm_squared();
+        if (d2 <= closest_d2 && (!windowed || in_window(pack - robots[robot].position, direction, cos_window))) {
           closest = j;
           closest_d2 = d2;
         }
@@ -156,6 +170,15 @@ class BatteryField {
   }
 
  private:
+  // Whether `offset` (pack centre minus robot centre) is within the window around the heading `direction`:
+  // the angle between them is at most acos(cos_window) (a pack at the centre itself counts as inside).
+  static bool in_window(Vec2 offset, Vec2 direction, double cos_window) noexcept {
+    const double along = offset.dot(direction);
+    const double n2 = offset.norm_squared();
+    if (cos_window >= 0.0) return along >= 0.0 && along * along >= cos_window * cos_window * n2;
+    return along >= 0.0 || along * along <= cos_window * cos_window * n2;
+  }
+
   void check_arena(const ArenaConfig& arena) const {
     if (!(arena.width > 2.0 * config_.wall_margin && arena.height > 2.0 * config_.wall_margin))
       throw std::invalid_argument("BatteryConfig::wall_margin must be less than half the arena's width and height");

@@ -80,6 +80,13 @@ struct CommandArc {
     cos_half_turn = std::cos(0.5 * turn);
     sin_half_turn = std::sin(0.5 * turn);
   }
+
+  // A straight move of `distance_m` along the start heading, whatever the wheels (the slide of motion.hpp).
+  [[nodiscard]] static CommandArc straight_line(double distance_m) noexcept {
+    CommandArc arc;
+    arc.distance = distance_m;
+    return arc;
+  }
 };
 
 // One step's arc: a start pose and a command held for dt. Evaluates the pose at any fraction f in [0, 1] of the

@@ -210,6 +210,11 @@ class MatingCooldown {
     if (captured_battery) on_battery_captured();
     if (mated) start();
   }
+  // `steps` steps have passed without this agent in control (the cooldown counted in the world's steps).
+  void advance(int steps) noexcept {
+    assert(steps >= 0);
+    remaining_ = steps >= remaining_ ? 0 : remaining_ - steps;
+  }
   // Whether the cooldown is on for the step about to be taken: no mating behaviour, no answering, LED off.
   [[nodiscard]] bool active() const noexcept { return remaining_ > 0; }
   void reset() noexcept { remaining_ = 0; }

@@ -5,8 +5,13 @@
 //     do not (a robot drives over a pack; it captures it with the jaw, batteries.hpp);
 //   - robots move one after the other in a caller-given order (a fresh random permutation each step, so no
 //     robot is favoured when two want the same space); each sees the earlier ones at their new poses;
-//   - each robot follows its step's exact arc (kinematics.hpp) and stops at first contact: it advances the
-//     largest fraction of the step whose whole path is free (bisection on the fraction). No sliding, no pushing.
+//   - each robot follows its step's exact arc (kinematics.hpp) up to first contact: it advances the largest
+//     fraction of the step whose whole path is free (bisection on the fraction). Then, by ArenaConfig::contacts:
+//       stop  (the first model): it stays there; its heading turns by the same fraction of the step's turn, or
+//             by the whole turn with blocked_step_turns;
+//       slide (a round body against walls and other round bodies): the rest of the step's displacement, less
+//             its components into the obstacles it touches, is tried as a straight move that again stops at
+//             first contact, and the heading completes the step's turn. No pushing in either model.
 //   - the whole path is checked, not only the end pose: a 6 cm step can clip a 0.22 m contact disc, or bulge
 //     past a wall, with both ends free. Along an arc the clearance to a wall or a disc is extremal only where
 //     the heading takes one value modulo pi, so checking the ends and those few points checks the whole path.
@@ -32,6 +37,12 @@
 
 namespace survival {
 
+// What a robot does when its step's path meets a wall or another robot (docs/MODEL.md, "Contacts").
+enum class ContactModel {
+  stop,   // it stops at first contact
+  slide,  // it slides along what it touches: the tangential part of the rest of its move is kept
+};
+
 struct ArenaConfig {
   double width = 2.5;          // m, x extent (Section 3.2; Section 5's hardware arena: 1.25)
   double height = 2.5;         // m, y extent (Section 3.2; Section 5's hardware arena: 1.75)
@@ -41,6 +52,10 @@ struct ArenaConfig {
   double contact_tolerance = 1e-12;
   // Bisection steps for the contact fraction: the stop is within 2^-30 of the step (< 1e-10 m) of contact.
   int contact_bisection_iterations = 30;
+  ContactModel contacts = ContactModel::stop;
+  // Stop model only: whether a step cut short still turns the robot by the step's whole turn (true) or by the
+  // fraction it advanced (false: the wheels stall with the body). The slide model always completes the turn.
+  bool blocked_step_turns = false;
 };
 
 // Most robots one arena moves; the motion code keeps fixed buffers of this size.
@@ -60,6 +75,8 @@ inline void validate(const ArenaConfig& arena, const RobotGeometry& geometry) {
     throw std::invalid_argument("ArenaConfig::contact_tolerance must be in [0, 1e-6] m");
   if (arena.contact_bisection_iterations < 1 || arena.contact_bisection_iterations > 64)
     throw std::invalid_argument("ArenaConfig::contact_bisection_iterations must be in [1, 64]");
+  if (arena.contacts != ContactModel::stop && arena.contacts != ContactModel::slide)
+    throw std::invalid_argument("ArenaConfig::contacts must be ContactModel::stop or ::slide");
 }
 
 // True when a disc of the given radius centred at p lies inside the walls (within `tolerance`).
@@ -158,33 +175,25 @@ struct PathBlocker {
 
 }  // namespace detail
 
-// Moves robot `index` through one step of `command`, treating the walls and every other robot (at its pose in
-// `poses`) as obstacles. Returns the fraction of the step it advanced: 1 when the whole arc is free (and for a
-// turn in place), otherwise the largest fraction, found by bisection, whose path up to it is free, so the
-// robot stops at contact, within 2^-iterations of the step. Precondition: the start pose is free.
-//
-// `command_arc` is CommandArc(command, geometry.wheel_base, arena.step_seconds) and `direction` the unit vector
-// (cos, sin) of the robot's heading: the survival world computes the first once per action and the second once
-// per step (the overload below computes both).
-inline double move_robot(std::span<Pose> poses, std::size_t index, const CommandArc& command_arc, Vec2 direction,
-                         const RobotGeometry& geometry, const ArenaConfig& arena) noexcept {
-  assert(index < poses.size() && poses.size() <= kMaxRobots);
-  using Kind = detail::PathBlocker::Kind;
-  if (command_arc.distance == 0.0) {  // a turn in place never changes the footprint
-    poses[index].heading = detail::add_angle(poses[index].heading, command_arc.turn);
-    return 1.0;
-  }
-  const StepArc arc(poses[index], direction, command_arc);
+namespace detail {
 
-  // Collect what the path can reach: every point of the path lies within |v dt| of its start.
+// What one step's path can reach: the walls within reach of p0 and every other robot whose contact disc is.
+// Every point of a path of length `reach` lies within `reach` of its start.
+struct Blockers {
+  std::array<PathBlocker, kMaxRobots + 3> items;  // 4 walls and up to kMaxRobots - 1 robots
+  std::size_t count = 0;
+
+  [[nodiscard]] std::span<const PathBlocker> active() const noexcept { return {items.data(), count}; }
+};
+
+inline void collect_blockers(std::span<const Pose> poses, std::size_t index, Vec2 p0, double reach,
+                             const RobotGeometry& geometry, const ArenaConfig& arena, Blockers& out) noexcept {
+  using Kind = PathBlocker::Kind;
   const double r = geometry.body_radius;
   const double tol = arena.contact_tolerance;
-  const double reach = std::abs(arc.distance());
-  const Vec2 p0 = arc.start().position;
-  std::array<detail::PathBlocker, kMaxRobots + 3> blockers;  // 4 walls and up to kMaxRobots - 1 robots
-  std::size_t count = 0;
+  out.count = 0;
   const auto add_wall = [&](Kind kind, double limit, double graze_limit) {
-    blockers[count++] = {kind, limit, graze_limit, {}};
+    out.items[out.count++] = {kind, limit, graze_limit, {}};
   };
   if (p0.x - reach <= r) add_wall(Kind::low_x, r, r - tol);
   if (p0.x + reach >= arena.width - r) add_wall(Kind::high_x, arena.width - r, arena.width - r + tol);
@@ -196,39 +205,47 @@ inline double move_robot(std::span<Pose> poses, std::size_t index, const Command
     if (j == index) continue;
     const Vec2 c = poses[j].position;
     if ((c - p0).norm_squared() <= reach_contact * reach_contact)
-      blockers[count++] = {Kind::disc, contact * contact, (contact - tol) * (contact - tol), c};
+      out.items[out.count++] = {Kind::disc, contact * contact, (contact - tol) * (contact - tol), c};
   }
-  const std::span<const detail::PathBlocker> active(blockers.data(), count);
-  for ([[maybe_unused]] const auto& b : active) assert(detail::clear_of(b, p0, b.graze_limit));
-  if (active.empty()) {
-    poses[index] = {arc.position_at(1.0, command_arc.cos_half_turn, command_arc.sin_half_turn), arc.heading_at(1.0)};
-    return 1.0;
-  }
+}
+
+// How far along an arc a robot gets before its path meets a blocker.
+struct Sweep {
+  double fraction = 1.0;  // the largest fraction whose whole path is free (1: no contact)
+  Vec2 position;          // the position there
+  double blocked = 1.0;   // a fraction just past the contact, where some blocker is violated (when fraction < 1)
+};
+
+// The largest fraction f of `arc` whose path [0, f] is free of every blocker, within 2^-iterations of the step,
+// and its position (see move_robot). `cos_end`, `sin_end`: cosine and sine of arc.half_turn_at(1).
+inline Sweep sweep(const StepArc& arc, double cos_end, double sin_end, std::span<const PathBlocker> active,
+                   const ArenaConfig& arena) noexcept {
+  for ([[maybe_unused]] const auto& b : active) assert(clear_of(b, arc.start().position, b.graze_limit));
+  if (active.empty()) return {1.0, arc.position_at(1.0, cos_end, sin_end), 1.0};
 
   // hi: a fraction whose path is blocked. Below the earliest violated interior extremum, the path up to f is
   // free exactly when the pose at f is (the clearance's minimum over [0, f] is at an end or at an extremum).
   double hi = 1.0;
-  for (const auto& b : active) hi = std::min(hi, detail::earliest_interior_violation(arc, b));
+  for (const auto& b : active) hi = std::min(hi, earliest_interior_violation(arc, b));
   // No early exit: the bisection's outcomes are unpredictable, the blockers' kinds are not.
   const auto end_is_free = [&](double f, double cos_half, double sin_half) {
     const Vec2 p = arc.position_at(f, cos_half, sin_half);
     bool free = true;
-    for (const auto& b : active) free &= detail::clear_of(b, p, b.limit);
+    for (const auto& b : active) free &= clear_of(b, p, b.limit);
     return free;
   };
   // At hi = 1 the half turn's cosine and sine are the command's.
-  double cos_hi = hi == 1.0 ? command_arc.cos_half_turn : std::cos(arc.half_turn_at(hi));
-  double sin_hi = hi == 1.0 ? command_arc.sin_half_turn : std::sin(arc.half_turn_at(hi));
-  if (hi == 1.0 && end_is_free(1.0, cos_hi, sin_hi)) {
-    poses[index] = {arc.position_at(1.0, cos_hi, sin_hi), arc.heading_at(1.0)};
-    return 1.0;
-  }
+  double cos_hi = hi == 1.0 ? cos_end : std::cos(arc.half_turn_at(hi));
+  double sin_hi = hi == 1.0 ? sin_end : std::sin(arc.half_turn_at(hi));
+  if (hi == 1.0 && end_is_free(1.0, cos_hi, sin_hi)) return {1.0, arc.position_at(1.0, cos_hi, sin_hi), 1.0};
   // A robot pressed against an obstacle: if the bisection's smallest probe, hi 2^-n, is blocked, every probe is
   // (the test is monotone below hi) and the bisection would end at 0. One test instead of n.
   const int iterations = arena.contact_bisection_iterations;
   // hi 2^-iterations, exactly (iterations <= 64 and hi in (0, 1]: no subnormal), without ldexp's call.
   const double smallest = hi * std::bit_cast<double>(static_cast<std::uint64_t>(1023 - iterations) << 52);
-  if (!end_is_free(smallest, std::cos(arc.half_turn_at(smallest)), std::sin(arc.half_turn_at(smallest)))) return 0.0;
+  if (!end_is_free(smallest, std::cos(arc.half_turn_at(smallest)), std::sin(arc.half_turn_at(smallest)))) {
+    return {0.0, arc.start().position, smallest};
+  }
 
   // Bisection on the fraction. The chord direction at the midpoint bisects the directions at the ends, so the
   // midpoint's cosine and sine are the ends' sums divided by 2 cos(span / 2), span the angle between the ends;
@@ -261,8 +278,89 @@ inline double move_robot(std::span<Pose> poses, std::size_t index, const Command
     cos_hi = free ? cos_hi : c;
     sin_hi = free ? sin_hi : s;
   }
-  poses[index] = {arc.position_at(lo, cos_lo, sin_lo), arc.heading_at(lo)};
-  return lo;
+  return {lo, arc.position_at(lo, cos_lo, sin_lo), hi};
+}
+
+// The unit normal of blocker b at p, pointing away from it (into the free side).
+[[nodiscard]] inline Vec2 outward_normal(const PathBlocker& b, Vec2 p) noexcept {
+  switch (b.kind) {
+    case PathBlocker::Kind::low_x: return {1.0, 0.0};
+    case PathBlocker::Kind::high_x: return {-1.0, 0.0};
+    case PathBlocker::Kind::low_y: return {0.0, 1.0};
+    case PathBlocker::Kind::high_y: return {0.0, -1.0};
+    case PathBlocker::Kind::disc: {
+      const Vec2 d = p - b.centre;
+      const double n = d.norm();
+      return n > 0.0 ? d * (1.0 / n) : Vec2{};
+    }
+  }
+  return {};
+}
+
+// The slide model's second move: from `from`, the displacement `rest` less its components into every blocker
+// violated at `blocked_at` (the obstacles the first move ran into), as a straight move that stops at first
+// contact. Returns the end position.
+inline Vec2 slide(std::span<const Pose> poses, std::size_t index, Vec2 from, Vec2 blocked_at, Vec2 rest,
+                  std::span<const PathBlocker> touched_candidates, const RobotGeometry& geometry,
+                  const ArenaConfig& arena) noexcept {
+  std::array<Vec2, kMaxRobots + 3> normals;
+  std::size_t touching = 0;
+  for (const auto& b : touched_candidates) {
+    if (!clear_of(b, blocked_at, b.limit)) normals[touching++] = outward_normal(b, from);
+  }
+  // Remove the components into the contacts; a second pass catches what removing one reintroduced into another
+  // (a corner, or two robots): then the rest is (close to) zero and the straight move below keeps it free.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t k = 0; k < touching; ++k) {
+      const double into = rest.dot(normals[k]);
+      if (into < 0.0) rest = rest - normals[k] * into;
+    }
+  }
+  const double length = rest.norm();
+  if (!(length > 1e-12)) return from;
+  Blockers blockers;
+  collect_blockers(poses, index, from, length, geometry, arena, blockers);
+  const StepArc straight(Pose{from, 0.0}, rest * (1.0 / length), CommandArc::straight_line(length));
+  return sweep(straight, 1.0, 0.0, blockers.active(), arena).position;
+}
+
+}  // namespace detail
+
+// Moves robot `index` through one step of `command`, treating the walls and every other robot (at its pose in
+// `poses`) as obstacles. Returns the fraction of the step's arc it advanced before a contact: 1 when the whole
+// arc is free (and for a turn in place), otherwise the largest fraction, found by bisection, whose path up to it
+// is free, within 2^-iterations of the step. What follows a contact is arena.contacts' (the header comment).
+// Precondition: the start pose is free.
+//
+// `command_arc` is CommandArc(command, geometry.wheel_base, arena.step_seconds) and `direction` the unit vector
+// (cos, sin) of the robot's heading: the survival world computes the first once per action and the second once
+// per step (the overload below computes both).
+inline double move_robot(std::span<Pose> poses, std::size_t index, const CommandArc& command_arc, Vec2 direction,
+                         const RobotGeometry& geometry, const ArenaConfig& arena) noexcept {
+  assert(index < poses.size() && poses.size() <= kMaxRobots);
+  if (command_arc.distance == 0.0) {  // a turn in place never changes the footprint
+    poses[index].heading = detail::add_angle(poses[index].heading, command_arc.turn);
+    return 1.0;
+  }
+  const StepArc arc(poses[index], direction, command_arc);
+  detail::Blockers blockers;
+  detail::collect_blockers(poses, index, arc.start().position, std::abs(arc.distance()), geometry, arena, blockers);
+  const detail::Sweep first =
+      detail::sweep(arc, command_arc.cos_half_turn, command_arc.sin_half_turn, blockers.active(), arena);
+  if (first.fraction == 1.0) {
+    poses[index] = {first.position, arc.heading_at(1.0)};
+    return 1.0;
+  }
+  if (arena.contacts == ContactModel::stop) {
+    poses[index] = {first.position, arc.heading_at(arena.blocked_step_turns ? 1.0 : first.fraction)};
+    return first.fraction;
+  }
+  const Vec2 end = arc.position_at(1.0, command_arc.cos_half_turn, command_arc.sin_half_turn);
+  const Vec2 blocked_at = arc.position_at(first.blocked);
+  const Vec2 slid = detail::slide(poses, index, first.position, blocked_at, end - first.position, blockers.active(),
+                                  geometry, arena);
+  poses[index] = {slid, arc.heading_at(1.0)};
+  return first.fraction;
 }
 
 // The same from the command: computes its CommandArc and the heading's cosine and sine.

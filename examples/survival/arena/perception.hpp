@@ -90,9 +90,21 @@ class TargetMemory {
   int side_ = not_visible::not_seen;
 };
 
-// The target that updates the mating module's memory: the closest face when one is visible, else the closest
-// tail LED (the same target mating_state encodes).
-[[nodiscard]] inline const Sighting& mating_target(const Sighting& face, const Sighting& tail) noexcept {
+// Which sighting the mating module's state encodes when both a face and a tail LED are in view (Section 3.3:
+// "s1 ... set to 1 if the face of another robot was visible, otherwise ... 2"; "the closest ... tail LED, or
+// face").
+enum class MatingTargetRule {
+  face_first,  // a visible face, whatever the tail LEDs (s1 as printed)
+  nearest,     // the nearer of the closest face and the closest tail LED (a tie: the face)
+};
+
+// The target of the mating module: the closest face when one is visible (or, by `rule`, when it is no farther
+// than the closest tail LED), else the closest tail LED. mating_state encodes it and the robot memory follows it.
+[[nodiscard]] inline const Sighting& mating_target(const Sighting& face, const Sighting& tail,
+                                                   MatingTargetRule rule = MatingTargetRule::face_first) noexcept {
+  if (rule == MatingTargetRule::nearest && face.visible && tail.visible) {
+    return tail.distance < face.distance ? tail : face;
+  }
   return face.visible ? face : tail;
 }
 
@@ -101,9 +113,9 @@ struct PerceptionMemory {
   TargetMemory battery;
   TargetMemory robot;
 
-  void update(const Percept& p) noexcept {
+  void update(const Percept& p, MatingTargetRule rule = MatingTargetRule::face_first) noexcept {
     battery.update(p.battery);
-    robot.update(mating_target(p.face, p.tail));
+    robot.update(mating_target(p.face, p.tail, rule));
   }
   void reset() noexcept {
     battery.reset();
@@ -117,6 +129,10 @@ struct EncoderConfig {
   double battery_distance_max = 1.2;        // m: d_max for batteries
   double tail_led_distance_max = 1.2;       // m: d_max for tail LEDs
   double face_distance_max = 0.8;           // m: d_max for faces
+  MatingTargetRule mating_target = MatingTargetRule::face_first;
+  // Section 3.4's x3..x5 for a target seen farther than its d_max (noise, or a camera range above d_max):
+  // false: its distance clamps to 0 (as the module states do); true: it reads -1, as a target not visible.
+  bool selector_beyond_range_not_visible = false;
 };
 
 // Throws std::invalid_argument naming the first parameter that is out of its valid range.
@@ -131,6 +147,9 @@ inline void validate(const EncoderConfig& c) {
   check("battery_distance_max", c.battery_distance_max);
   check("tail_led_distance_max", c.tail_led_distance_max);
   check("face_distance_max", c.face_distance_max);
+  if (c.mating_target != MatingTargetRule::face_first && c.mating_target != MatingTargetRule::nearest) {
+    throw std::invalid_argument("EncoderConfig.mating_target: expected MatingTargetRule::face_first or ::nearest");
+  }
 }
 
 // (s + 75°) / 150°, clamped to [0, 1] (noise can carry a reported angle just past ±75°).
@@ -156,12 +175,13 @@ inline void validate(const EncoderConfig& c) {
 }
 
 // The mating module's state (Section 3.3): selector face (paper s1 = 1) with the closest face's normalized
-// angle and distance (d_max 0.8 m) when a face is visible; else selector tail_led (s1 = 2) with the closest
-// tail LED's (d_max 1.2 m); when neither is visible, the robot memory's not-visible state.
+// angle and distance (d_max 0.8 m) when a face is visible (and, with MatingTargetRule::nearest, no farther than
+// the closest tail LED); else selector tail_led (s1 = 2) with the closest tail LED's (d_max 1.2 m); when neither
+// is visible, the robot memory's not-visible state.
 [[nodiscard]] inline embevo::FeatureState<2> mating_state(const Sighting& face, const Sighting& tail,
                                                           const TargetMemory& robot_memory,
                                                           const EncoderConfig& c = {}) noexcept {
-  if (face.visible) {
+  if (face.visible && &mating_target(face, tail, c.mating_target) == &face) {
     return embevo::FeatureState<2>::continuous(
         {normalized_angle(face.angle, c), normalized_distance(face.distance, c.face_distance_max)},
         mating_selector::face);
@@ -182,8 +202,9 @@ using NetworkInput = Eigen::Matrix<double, 5, 1>;
 [[nodiscard]] inline NetworkInput network_input(const Percept& p, double energy, double max_energy,
                                                 const EncoderConfig& c = {}) noexcept {
   assert(max_energy > 0.0 && std::isfinite(energy));
-  const auto distance_or_minus_one = [](const Sighting& s, double distance_max) {
-    return s.visible ? normalized_distance(s.distance, distance_max) : -1.0;
+  const auto distance_or_minus_one = [&c](const Sighting& s, double distance_max) {
+    if (!s.visible || (c.selector_beyond_range_not_visible && s.distance > distance_max)) return -1.0;
+    return normalized_distance(s.distance, distance_max);
   };
   NetworkInput x;
   x << 1.0, energy / max_energy, distance_or_minus_one(p.battery, c.battery_distance_max),

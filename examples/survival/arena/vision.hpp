@@ -23,6 +23,13 @@
 
 namespace survival {
 
+// How the detection range falls from the full range at 45° to edge_range at 75° (Section 3.1 gives only the
+// two anchors and "decreases rapidly").
+enum class RangeFalloff {
+  linear,     // linear in the angle
+  geometric,  // exponential in the angle: R (edge / R)^t, t the fraction of the band (falls fastest near 45°)
+};
+
 // Every constant of the simulated camera; defaults are the paper's values.
 struct VisionConfig {
   double field_of_view_half_angle = degrees(75.0);  // rad: nothing is seen beyond ±75° (Section 3.1)
@@ -36,6 +43,10 @@ struct VisionConfig {
   double face_visible_half_angle = degrees(90.0);
   double angle_noise_sd = degrees(1.0);  // rad: Gaussian noise on every reported angle (Section 3.2)
   double distance_noise_sd = 0.02;       // m: Gaussian noise on every reported distance (Section 3.2)
+  RangeFalloff falloff = RangeFalloff::linear;
+  // Whether robot bodies hide what lies behind (or under) them: a target is not seen when the line from the
+  // camera to it crosses the body disc of a robot other than the observer and the target's own robot.
+  bool occlusion = false;
 };
 
 // Throws std::invalid_argument naming the first parameter that is out of its valid range.
@@ -62,6 +73,8 @@ inline void validate(const VisionConfig& c) {
     fail("angle_noise_sd", "a finite value >= 0 rad", c.angle_noise_sd);
   if (!(std::isfinite(c.distance_noise_sd) && c.distance_noise_sd >= 0.0))
     fail("distance_noise_sd", "a finite value >= 0 m", c.distance_noise_sd);
+  if (c.falloff != RangeFalloff::linear && c.falloff != RangeFalloff::geometric)
+    fail("falloff", "RangeFalloff::linear or ::geometric", static_cast<double>(c.falloff));
 }
 
 // One target as the camera reports it. When not visible, angle and distance are 0.
@@ -116,7 +129,17 @@ inline double detection_range(double abs_angle, double central_range, const Visi
   if (!(abs_angle <= c.field_of_view_half_angle)) return 0.0;
   if (abs_angle <= c.full_range_half_angle) return central_range;
   const double t = (abs_angle - c.full_range_half_angle) * inverse_band_width;
+  if (c.falloff == RangeFalloff::geometric) return central_range * std::pow(c.edge_range / central_range, t);
   return central_range + (c.edge_range - central_range) * t;
+}
+
+// Whether the segment from `from` to `to` passes through the open disc of radius `radius` around `centre`.
+inline bool segment_crosses_disc(Vec2 from, Vec2 to, Vec2 centre, double radius) noexcept {
+  const Vec2 d = to - from;
+  const double length2 = d.norm_squared();
+  double u = length2 > 0.0 ? (centre - from).dot(d) / length2 : 0.0;
+  u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+  return (from + d * u - centre).norm_squared() < radius * radius;
 }
 
 // A frame given by its origin and the cosine / sine of its heading.
@@ -274,8 +297,22 @@ Percept perceive_from(int self, const Bodies& robots, std::span<const std::uint8
   assert(std::isfinite(me.camera.x) && std::isfinite(me.camera.y) && std::isfinite(me.heading_direction.x));
   const Frame camera{me.camera, me.heading_direction.x, me.heading_direction.y};
 
+  // With occlusion, a target is hidden by the body of any robot but the observer and the target's owner
+  // (owner: the robot index, or -1 for a battery pack).
+  const auto hidden = [&](Vec2 target, std::size_t owner) {
+    if (!c.occlusion) return false;
+    for (std::size_t q = 0; q < robot_count; ++q) {
+      if (q == static_cast<std::size_t>(self) || q == owner) continue;
+      if (segment_crosses_disc(camera.origin, target, robots.position(q), geometry.body_radius)) return true;
+    }
+    return false;
+  };
+  constexpr std::size_t no_owner = ~std::size_t{0};
+
   Closest battery(c.battery_range);
-  for (const Vec2 b : batteries) battery.offer(camera.to_local(b), c, k);
+  for (const Vec2 b : batteries) {
+    if (!hidden(b, no_owner)) battery.offer(camera.to_local(b), c, k);
+  }
 
   // A robot whose centre is farther than this from the camera can show neither its tail LED nor its face.
   const double tail_reach = c.tail_led_range + geometry.tail_led.norm();
@@ -287,8 +324,9 @@ Percept perceive_from(int self, const Bodies& robots, std::span<const std::uint8
     if (r == static_cast<std::size_t>(self)) continue;
     if ((robots.position(r) - camera.origin).norm_squared() > reach * reach) continue;
     const BodyPoints other = robots.body(r);
-    if (tail_led_on[r]) tail.offer(camera.to_local(other.tail_led), c, k);
-    if (face_turned_towards(other.face, other.heading_direction, camera.origin, k.face_visible)) {
+    if (tail_led_on[r] && !hidden(other.tail_led, r)) tail.offer(camera.to_local(other.tail_led), c, k);
+    if (face_turned_towards(other.face, other.heading_direction, camera.origin, k.face_visible) &&
+        !hidden(other.face, r)) {
       face.offer(camera.to_local(other.face), c, k);
     }
   }
@@ -364,7 +402,7 @@ class Vision {
 // on) and face (of a robot turned towards the camera), each closest by true distance (an exact tie: the
 // higher index); then Gaussian noise is added to the angle and the distance of each visible one, one normal
 // pair per sighting in the order battery, tail, face. Noise may carry a reported angle past ±75° or a
-// distance below 0: the encoders clamp. No occlusion: other robots hide nothing. No allocation; atan2
+// distance below 0: the encoders clamp. Occlusion only with VisionConfig::occlusion. No allocation; atan2
 // only for the chosen targets and for candidates in the 45°-75° falloff band. The configuration is not
 // validated here and its cosines are recomputed per call: the simulation's hot path uses Vision.
 template <embevo::RandomEngine64 G>

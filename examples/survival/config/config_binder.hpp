@@ -8,11 +8,13 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace survival {
@@ -105,6 +107,21 @@ class ConfigBinder {
       fail(key, expected, *v);
     }
     field = v->get<std::string>();
+  }
+
+  // An enumeration written as one of its names: `options` pairs each name with its value.
+  template <class E>
+  void enumeration(const std::string& key, E& field, std::initializer_list<std::pair<const char*, E>> options) {
+    std::string name;
+    std::vector<std::string> names;
+    for (const auto& [n, value] : options) {
+      names.emplace_back(n);
+      if (value == field) name = n;
+    }
+    choice(key, name, names);
+    for (const auto& [n, value] : options) {
+      if (name == n) field = value;
+    }
   }
 
   // A fixed-length array of numbers, each in [lo, hi].

@@ -22,12 +22,26 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 namespace survival {
 
 // A pair of wheel speeds (mm/s) as the config writes it.
 using WheelPair = std::array<double, 2>;
+
+// What an agent in its post-mating cooldown does when its selector picks the mating module (Section 3.3: it
+// "could not execute the mating behavior again until ...").
+enum class CooldownMating {
+  forage,                        // the mating behaviour is the mating module: the agent forages instead
+  mating_without_mating_action,  // the mating behaviour is the mating action: the mating module runs without it
+};
+
+// Whose steps the 50-step cooldown counts.
+enum class CooldownClock {
+  agent,  // the agent's own steps in control (a cooldown pauses while other agents control the robot)
+  world,  // the world's steps (a cooldown runs on while the agent waits for its next time-sharing)
+};
 
 // The task's events and the modules' actions (Sections 3.3, 3.4).
 struct TaskConfig {
@@ -36,6 +50,13 @@ struct TaskConfig {
   double battery_reward = 1.0;     // global reward per battery capture (Section 3.3)
   double mating_reward = 1.0;      // global reward per successful mating (Section 3.3)
   int mating_cooldown_steps = 50;  // steps after a mating without the mating behaviour, tail LED off (Section 3.3)
+  CooldownMating cooldown_mating = CooldownMating::forage;
+  CooldownClock cooldown_clock = CooldownClock::agent;
+  // Whether an agent in its cooldown still answers invitations (Section 3.3: another robot in range "would
+  // always answer the mating invitation, even if the virtual agent ... was executing the foraging behavior").
+  bool cooldown_answers = false;
+  // Whether a cooldown running when a time-sharing ends resumes in the agent's next one (false: it ends there).
+  bool cooldown_carries_over = true;
   // Section 3.3: the foraging module's five actions and the mating module's seven; (0, 0) is the mating action.
   std::array<WheelPair, 5> foraging_actions{{{167, -167}, {250, 167}, {250, 250}, {167, 250}, {-167, 167}}};
   std::array<WheelPair, 7> mating_actions{
@@ -54,6 +75,10 @@ struct LearningConfig {
   double greedy_threshold = 0.001;               // tau below this: greedy action selection (Section 3.5)
   std::string traces = "replacing_with_clearing";  // or "replacing", "accumulating" (Eq. 5)
   bool shaping = true;           // use the evolved shaping rewards in the Q-value updates (Section 5 tests both)
+  // Algorithm 3 line 23's divisor: N_t as printed, or |I_s| (a not-visible state then learns at alpha too).
+  embevo::StepDivisor step_divisor = embevo::StepDivisor::tilings;
+  // Features per not-visible state: one tile (Section 3.3), or one in each tiling.
+  embevo::SpecialTiles special_tiles = embevo::SpecialTiles::single;
 };
 
 // How a program runs (not part of the model).
@@ -81,7 +106,7 @@ struct SurvivalConfig {
 
 // The physical part of the configuration, what the arena is made of.
 inline ArenaSetup arena_setup(const SurvivalConfig& c) {
-  return ArenaSetup{c.robots, c.arena, c.batteries, c.robot, c.vision, c.infrared};
+  return ArenaSetup{c.robots, c.arena, c.batteries, c.robot, c.vision, c.infrared, c.encoder.mating_target};
 }
 
 // The Section 5 variant: the smaller arena with two robots and six battery packs.
@@ -149,6 +174,11 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     auto& g = c.genotype;
     b.number("weight_init_mean", g.weight_init.mean, -inf, inf);
     b.number("weight_init_stddev", g.weight_init.stddev, 0.0, inf);
+    b.number("shaping_init_mean", g.shaping_init.mean, -inf, inf);
+    b.number("shaping_init_stddev", g.shaping_init.stddev, 0.0, inf);
+    std::string alpha_bound = g.alpha_bounds ? "unit_interval" : "initial_range";
+    b.choice("alpha_bound", alpha_bound, {"initial_range", "unit_interval"});
+    g.alpha_bounds = alpha_bound == "unit_interval" ? std::optional(embevo::Bounds::both(0.0, 1.0)) : std::nullopt;
     std::array<double, 2> alpha{g.alpha_init.lo, g.alpha_init.hi};
     std::array<double, 2> gamma{g.gamma_init.lo, g.gamma_init.hi};
     std::array<double, 2> lambda{g.lambda_init.lo, g.lambda_init.hi};
@@ -171,6 +201,12 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.number("battery_reward", t.battery_reward, -inf, inf);
     b.number("mating_reward", t.mating_reward, -inf, inf);
     b.integer("mating_cooldown_steps", t.mating_cooldown_steps, 0, 1000000);
+    b.enumeration("cooldown_mating", t.cooldown_mating,
+                  {{"forage", CooldownMating::forage},
+                   {"mating_without_mating_action", CooldownMating::mating_without_mating_action}});
+    b.enumeration("cooldown_clock", t.cooldown_clock, {{"agent", CooldownClock::agent}, {"world", CooldownClock::world}});
+    b.boolean("cooldown_answers", t.cooldown_answers);
+    b.boolean("cooldown_carries_over", t.cooldown_carries_over);
     for (std::size_t i = 0; i < t.foraging_actions.size(); ++i) {
       b.numbers("foraging_action_" + std::to_string(i), t.foraging_actions[i], -2000.0, 2000.0);
     }
@@ -191,6 +227,10 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.number("greedy_threshold", l.greedy_threshold, std::numeric_limits<double>::min(), inf);  // > 0
     b.choice("traces", l.traces, {"replacing_with_clearing", "replacing", "accumulating"});
     b.boolean("shaping", l.shaping);
+    b.enumeration("step_divisor", l.step_divisor,
+                  {{"tilings", embevo::StepDivisor::tilings}, {"active_features", embevo::StepDivisor::active_features}});
+    b.enumeration("special_tiles", l.special_tiles,
+                  {{"single", embevo::SpecialTiles::single}, {"per_tiling", embevo::SpecialTiles::per_tiling}});
     b.finish();
   }
   {
@@ -201,7 +241,11 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.integer("batteries", c.batteries.count, 0, kMaxBatteries);
     b.number("battery_radius", c.batteries.radius, 0.0, 10.0);
     b.number("capture_distance", c.batteries.capture_distance, 0.0, 10.0);
+    angle_degrees(b, "capture_half_angle_deg", c.batteries.capture_half_angle, 1e-6, 180.0);
     b.number("battery_wall_margin", c.batteries.wall_margin, 0.0, 10.0);
+    b.number("relocation_clearance", c.batteries.relocation_clearance, 0.0, 10.0);
+    b.enumeration("contacts", c.arena.contacts, {{"stop", ContactModel::stop}, {"slide", ContactModel::slide}});
+    b.boolean("blocked_step_turns", c.arena.blocked_step_turns);
     b.finish();
   }
   {
@@ -228,6 +272,8 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     angle_degrees(b, "face_visible_half_angle_deg", v.face_visible_half_angle, 0.0, 180.0);
     angle_degrees(b, "angle_noise_sd_deg", v.angle_noise_sd, 0.0, 180.0);
     b.number("distance_noise_sd", v.distance_noise_sd, 0.0, 1000.0);
+    b.enumeration("falloff", v.falloff, {{"linear", RangeFalloff::linear}, {"geometric", RangeFalloff::geometric}});
+    b.boolean("occlusion", v.occlusion);
     b.finish();
   }
   {
@@ -236,6 +282,9 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.number("battery_distance_max", c.encoder.battery_distance_max, 1e-6, 1000.0);
     b.number("tail_led_distance_max", c.encoder.tail_led_distance_max, 1e-6, 1000.0);
     b.number("face_distance_max", c.encoder.face_distance_max, 1e-6, 1000.0);
+    b.enumeration("mating_target", c.encoder.mating_target,
+                  {{"face_first", MatingTargetRule::face_first}, {"nearest", MatingTargetRule::nearest}});
+    b.boolean("selector_beyond_range_not_visible", c.encoder.selector_beyond_range_not_visible);
     b.finish();
   }
   {

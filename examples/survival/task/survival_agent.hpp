@@ -12,6 +12,7 @@
 #include <embevo/rl/sarsa_lambda.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <utility>
@@ -46,6 +47,7 @@ struct SurvivalAgent {
   // What the agent did in the current step, kept between the two halves of the step.
   int module = foraging_module;
   int action = 0;
+  std::int64_t last_world_step = -1;  // the world step this agent last controlled its robot in (-1: none yet)
 };
 
 }  // namespace survival

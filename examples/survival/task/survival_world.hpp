@@ -24,8 +24,10 @@
 #include <embevo/features/tile_coder.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <stdexcept>
 
@@ -84,6 +86,7 @@ class SurvivalWorld {
     Agent agent(ForagingLearner(foraging_coder_.num_features(), traces_),
                 MatingLearner(mating_coder_.num_features(), traces_), MatingCooldown(config_.task.mating_cooldown_steps));
     agent.shaping = config_.learning.shaping;
+    for_each_learner(agent, [&](auto& learner) { learner.set_step_divisor(config_.learning.step_divisor); });
     return agent;
   }
 
@@ -105,6 +108,8 @@ class SurvivalWorld {
     });
     agent.cooldown.reset();
     agent.module_switch = embevo::ModuleSwitch{};
+    agent.last_world_step = -1;
+    agent.mating.set_allowed_actions(embevo::all_actions);
   }
 
   void step(std::span<Slot> slots) {
@@ -113,6 +118,7 @@ class SurvivalWorld {
     events(slots);
     arena_.sense();
     learn(slots);
+    ++world_steps_;
   }
 
   // --- observation, for tests, rendering and analysis ---
@@ -147,6 +153,9 @@ class SurvivalWorld {
  private:
   static constexpr std::size_t index(int r) noexcept { return static_cast<std::size_t>(r); }
 
+  // The mating module's actions while an agent cools down under CooldownMating::mating_without_mating_action.
+  static constexpr embevo::ActionMask kWithoutMatingAction = ~(embevo::ActionMask{1} << kMatingAction);
+
   template <class F>
   static void for_each_learner(Agent& agent, F&& f) {
     f(agent.foraging);
@@ -163,6 +172,7 @@ class SurvivalWorld {
     c.selectors = selectors;
     c.specials = 3;  // the three not-visible states (Section 3.3)
     c.offsets = detail::tiling_offsets(l.tiling_offsets);
+    c.special_tiles = l.special_tiles;
     return c;
   }
 
@@ -209,14 +219,26 @@ class SurvivalWorld {
       Slot& slot = slots[index(r)];
       if (slot.agent == nullptr) continue;  // idle: stands still, answers nobody (the arena's default)
       Agent& agent = *slot.agent;
-      if (slot.first_step) agent.module_switch.begin_time_sharing();
+      const TaskConfig& task = config_.task;
+      if (slot.first_step) {
+        agent.module_switch.begin_time_sharing();
+        if (!task.cooldown_carries_over) agent.cooldown.reset();
+        // The world's clock: the cooldown ran on while other agents controlled the robot.
+        if (task.cooldown_clock == CooldownClock::world && agent.last_world_step >= 0) {
+          agent.cooldown.advance(static_cast<int>(std::min<std::int64_t>(
+              world_steps_ - agent.last_world_step - 1, std::numeric_limits<int>::max())));
+        }
+      }
       int m = agent.selector->select(selector_input(r, slot.energy, slot.max_energy));
-      // Section 3.3: during the cooldown an agent cannot execute its mating behaviour.
-      if (m == mating_module && agent.cooldown.active()) m = foraging_module;
+      // Section 3.3: during the cooldown an agent cannot execute its mating behaviour: by default the mating
+      // module (it forages instead), or only the mating action (CooldownMating).
+      const bool cooling = agent.cooldown.active();
+      const bool masked = task.cooldown_mating == CooldownMating::mating_without_mating_action;
+      if (m == mating_module && cooling && !masked) m = foraging_module;
       const bool reinitialize = agent.module_switch.select(m);
       embevo::Rng& rng = arena_.robot_rng(r);
       agent.module = m;
-      const bool receptive = !agent.cooldown.active();
+      const bool receptive = !cooling || task.cooldown_answers;
       // The module's state is needed only when it (re)starts (Algorithm 3 lines 2-7); otherwise the learner
       // continues from the s' it stored at the end of the previous step.
       if (m == foraging_module) {
@@ -226,6 +248,7 @@ class SurvivalWorld {
         arena_.command(r, foraging_arcs_[static_cast<std::size_t>(agent.action)], true, false, receptive);
       } else {
         const auto in = reinitialize ? mating_input(r, agent) : ModuleInput<MatingLearner>{};
+        if (masked) agent.mating.set_allowed_actions(cooling ? kWithoutMatingAction : embevo::all_actions);
         agent.action = agent.mating.begin_step(reinitialize, in.features, in.phi, rng);
         arena_.command(r, mating_arcs_[static_cast<std::size_t>(agent.action)], false, agent.action == kMatingAction,
                        receptive);
@@ -256,6 +279,7 @@ class SurvivalWorld {
       slot.outcome.energy_delta = -task.energy_per_step + task.battery_energy * captured;
       slot.outcome.task_events = captured;
       slot.outcome.mating_partner = partner;
+      agent.last_world_step = world_steps_;
       arena_.set_tail_led(r, !agent.cooldown.active());
     }
   }
@@ -272,6 +296,10 @@ class SurvivalWorld {
         agent.foraging.end_step(rewards_[i], in.features, in.phi, rng);
       } else {
         const auto in = mating_input(r, agent);
+        // Line 19 chooses the next step's action: without the mating action if the agent is cooling down then.
+        if (config_.task.cooldown_mating == CooldownMating::mating_without_mating_action) {
+          agent.mating.set_allowed_actions(agent.cooldown.active() ? kWithoutMatingAction : embevo::all_actions);
+        }
         agent.mating.end_step(rewards_[i], in.features, in.phi, rng);
       }
     }
@@ -292,6 +320,7 @@ class SurvivalWorld {
   int lambda_;
   int tau_;
   std::array<double, kMaxRobots> rewards_{};
+  std::int64_t world_steps_ = 0;  // completed step() calls (the cooldown's world clock)
   std::array<CommandArc, kForagingActions> foraging_arcs_{};
   std::array<CommandArc, kMatingActions> mating_arcs_{};
 };

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -240,21 +241,26 @@ struct PaperGenotypeConfig {
   int num_selector_weights = 5;         // |w| = N_x (one output unit, Section 3.4)
   int num_foraging_shaping = 15;        // |v^1| = 4 x 3 RBFs + 3 not-visible states
   int num_mating_shaping = 27;          // |v^2| = 2 x (4 x 3) RBFs + 3 not-visible states
-  GaussianInit weight_init{0.0, 0.1};   // init of w and v (unbounded)
+  GaussianInit weight_init{0.0, 0.1};   // init of w (unbounded)
+  GaussianInit shaping_init{0.0, 0.1};  // init of v^1 and v^2 (unbounded)
   UniformInit alpha_init{0.0, 1.0 / 3.0};
+  // The bounds alpha is kept in: none given, its initial range (Section 3.5, "limited to their initial ranges");
+  // or e.g. [0, 1], the range Section 2.3.3 gives for a learning rate.
+  std::optional<Bounds> alpha_bounds{};
   UniformInit gamma_init{0.0, 1.0};
   UniformInit lambda_init{0.0, 1.0};
   UniformInit tau_init{0.0, 1.0};
 };
 
-// w, v^1, v^2 unbounded; alpha, gamma, lambda bounded to their init ranges; tau to its lower init limit only.
+// w, v^1, v^2 unbounded; alpha kept in alpha_bounds (by default its init range); gamma and lambda bounded to
+// their init ranges; tau to its lower init limit only.
 [[nodiscard]] inline GenotypeLayout paper_genotype_layout(const PaperGenotypeConfig& config = {}) {
   GenotypeLayout layout;
   layout.add(std::string(paper_segment::w), config.num_selector_weights, config.weight_init)
-      .add(std::string(paper_segment::v_foraging), config.num_foraging_shaping, config.weight_init)
-      .add(std::string(paper_segment::v_mating), config.num_mating_shaping, config.weight_init)
+      .add(std::string(paper_segment::v_foraging), config.num_foraging_shaping, config.shaping_init)
+      .add(std::string(paper_segment::v_mating), config.num_mating_shaping, config.shaping_init)
       .add(std::string(paper_segment::alpha), 1, config.alpha_init,
-           Bounds::both(config.alpha_init.lo, config.alpha_init.hi))
+           config.alpha_bounds.value_or(Bounds::both(config.alpha_init.lo, config.alpha_init.hi)))
       .add(std::string(paper_segment::gamma), 1, config.gamma_init,
            Bounds::both(config.gamma_init.lo, config.gamma_init.hi))
       .add(std::string(paper_segment::lambda), 1, config.lambda_init,

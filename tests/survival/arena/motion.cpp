@@ -209,14 +209,108 @@ TEST_CASE("no tunnelling: a path that crosses a body or a wall stops although it
   }
 }
 
+TEST_CASE("sliding contacts: along a wall at 45 degrees, hand-computed") {
+  // From (1.0, 0.12) heading -45 degrees, (250, 250) for 6 cm: the centre reaches y = r = 0.11 after
+  // 0.01 / sin 45 = 1.41421 cm (fraction 0.235702), at (1.01, 0.11). The rest of the step, (1, -1) x
+  // (0.06 cos 45 - 0.01) = (0.0324264, -0.0324264), loses its component into the wall: (0.0324264, 0).
+  ArenaConfig slide;
+  slide.contacts = survival::ContactModel::slide;
+  std::array<Pose, 1> poses{Pose{{1.0, 0.12}, -kPi / 4}};
+  const double f = move_robot(poses, 0, {250, 250}, kGeometry, slide);
+  CHECK(f == Approx(0.01 / std::sin(kPi / 4) / 0.06).margin(1e-8));
+  CHECK(poses[0].position.x == Approx(1.0424264).margin(1e-7));
+  CHECK(poses[0].position.y == Approx(0.11).margin(1e-9));
+  CHECK(poses[0].position.y >= 0.11);
+  CHECK(poses[0].heading == Approx(-kPi / 4).margin(1e-15));
+  // The stop model leaves it at the contact point.
+  std::array<Pose, 1> stopped{Pose{{1.0, 0.12}, -kPi / 4}};
+  (void)move_robot(stopped, 0, {250, 250}, kGeometry, kArena);
+  CHECK(stopped[0].position.x == Approx(1.01).margin(1e-8));
+  CHECK(stopped[0].position.y == Approx(0.11).margin(1e-9));
+}
+
+TEST_CASE("sliding contacts: head-on into a wall or into a corner there is nothing left to slide") {
+  ArenaConfig slide;
+  slide.contacts = survival::ContactModel::slide;
+  std::array<Pose, 1> wall{Pose{{2.36, 1.0}, 0.0}};
+  (void)move_robot(wall, 0, {250, 250}, kGeometry, slide);
+  CHECK(wall[0].position.x == Approx(2.39).margin(1e-9));
+  CHECK(wall[0].position.y == Approx(1.0).margin(1e-12));
+  // Into the lower-left corner along the diagonal, touching both walls at once.
+  std::array<Pose, 1> corner{Pose{{0.12, 0.12}, -3 * kPi / 4}};
+  (void)move_robot(corner, 0, {250, 250}, kGeometry, slide);
+  CHECK(corner[0].position.x == Approx(0.11).margin(1e-9));
+  CHECK(corner[0].position.y == Approx(0.11).margin(1e-9));
+  CHECK(corner[0].position.x >= 0.11);
+  CHECK(corner[0].position.y >= 0.11);
+}
+
+TEST_CASE("sliding contacts: past another robot along the tangent, hand-computed") {
+  // A at (1, 1) heading +x, (250, 250); B at (1.17, 1.15). Contact when (s - 0.17)^2 + 0.15^2 = 0.22^2:
+  // s = 0.17 - sqrt(0.0259) = 0.00906524, at P = (1.00906524, 1). The outward normal there is
+  // (P - B) / 0.22 = (-0.73152163, -0.68181818); the rest (0.05093476, 0) loses its component into B,
+  // -0.03726000, giving (0.02367830, -0.02540455): A ends at P + that = (1.03274354, 0.97459545), B untouched.
+  ArenaConfig slide;
+  slide.contacts = survival::ContactModel::slide;
+  std::array<Pose, 2> poses{Pose{{1.0, 1.0}, 0.0}, Pose{{1.17, 1.15}, 2.0}};
+  const double f = move_robot(poses, 0, {250, 250}, kGeometry, slide);
+  CHECK(f == Approx(0.00906524 / 0.06).margin(1e-7));
+  CHECK(poses[0].position.x == Approx(1.03274354).margin(1e-7));
+  CHECK(poses[0].position.y == Approx(0.97459545).margin(1e-7));
+  CHECK(distance(poses[0].position, poses[1].position) >= 2 * kR);
+  CHECK(poses[1].position.x == 1.17);
+  CHECK(poses[1].heading == 2.0);
+}
+
+TEST_CASE("sliding contacts: the slide itself stops at first contact (no tunnelling through a third body)") {
+  // As above, but C sits on the slide's line: from P the slide heads along (0.68182, -0.73152) for 3.47 cm;
+  // C at P + 0.02 along it, pushed off by 0.22 - 1e-3 sideways... simpler: C straight ahead on the slide line,
+  // 0.22 + 0.01 from P: A slides 1 cm and stops touching C.
+  ArenaConfig slide;
+  slide.contacts = survival::ContactModel::slide;
+  const Vec2 p{1.00906524, 1.0};
+  const Vec2 along{0.68181818, -0.73152163};  // the slide's unit direction (tangent at P)
+  const Vec2 c = p + along * (2 * kR + 0.01);
+  std::array<Pose, 3> poses{Pose{{1.0, 1.0}, 0.0}, Pose{{1.17, 1.15}, 2.0}, Pose{c, 0.5}};
+  (void)move_robot(poses, 0, {250, 250}, kGeometry, slide);
+  CHECK(distance(poses[0].position, poses[2].position) == Approx(2 * kR).margin(1e-8));
+  CHECK(distance(poses[0].position, poses[2].position) >= 2 * kR);
+  CHECK(distance(poses[0].position, poses[1].position) >= 2 * kR);
+  CHECK(distance(poses[0].position, p) == Approx(0.01).margin(1e-6));
+}
+
+TEST_CASE("a blocked step completes its turn with blocked_step_turns (stop) and always when sliding") {
+  // (167, 250) turns left by 0.166 rad over a full step; start 5 mm from the right wall heading +x: blocked early.
+  for (const auto model : {survival::ContactModel::stop, survival::ContactModel::slide}) {
+    for (const bool turns : {false, true}) {
+      ArenaConfig a;
+      a.contacts = model;
+      a.blocked_step_turns = turns;
+      std::array<Pose, 1> poses{Pose{{2.385, 1.0}, 0.0}};
+      const double f = move_robot(poses, 0, {167, 250}, kGeometry, a);
+      REQUIRE(f < 1.0);
+      const double full_turn = 0.083 / 0.12 * 0.24;
+      const bool completes = turns || model == survival::ContactModel::slide;
+      CHECK(poses[0].heading == Approx(completes ? full_turn : f * full_turn).margin(1e-12));
+      CHECK(wall_gap(poses[0].position, a) >= 0.0);
+    }
+  }
+}
+
 namespace {
 
 // Runs `steps` random steps of N robots with actions from the paper's sets and a fresh random order each step,
 // checking after every step that no bodies overlap and every disc is inside the walls, and (by re-running each
-// step robot by robot) that every executed path, sampled at 33 points, stayed clear. Returns how many steps had
-// two robots in contact (gap < 1 micrometre) so the caller can check that contacts actually happened.
+// step robot by robot) that every executed path, sampled at 33 points (and its slide at 32 more), stayed clear.
+// Returns how many steps had two robots in contact (gap < 1 micrometre) so the caller can check that contacts
+// actually happened; `slid_steps` counts the robot-steps whose move went on as a slide.
+struct WalkCounts {
+  int contact_steps = 0;
+  int slid_steps = 0;
+};
+
 template <std::size_t N>
-int random_walk(const ArenaConfig& arena, std::uint64_t seed, int steps) {
+WalkCounts random_walk_counts(const ArenaConfig& arena, std::uint64_t seed, int steps) {
   embevo::Rng rng(seed);
   std::array<Pose, N> poses{};
   for (std::size_t i = 0; i < poses.size(); ++i)
@@ -225,6 +319,7 @@ int random_walk(const ArenaConfig& arena, std::uint64_t seed, int steps) {
   std::iota(order.begin(), order.end(), 0);
   std::array<WheelCommand, N> commands{};
   int contact_steps = 0;
+  int slid_steps = 0;
   for (int step = 0; step < steps; ++step) {
     for (auto& c : commands) c = kActions[embevo::uniform_below(rng, kActions.size())];
     embevo::shuffle(order.begin(), order.end(), rng);
@@ -237,12 +332,17 @@ int random_walk(const ArenaConfig& arena, std::uint64_t seed, int steps) {
       const double f = move_robot(stepwise, k, commands[k], kGeometry, arena);
       REQUIRE(f >= 0.0);
       REQUIRE(f <= 1.0);
-      for (int s = 0; s <= 32; ++s) {
-        const Vec2 p = arc.position_at(f * s / 32.0);
+      // The arc up to f, then (slide model) the straight slide from there to the end position.
+      const Vec2 contact = arc.position_at(f);
+      const Vec2 end = stepwise[k].position;
+      if (arena.contacts == survival::ContactModel::stop) REQUIRE(distance(contact, end) < 1e-15);
+      for (int s = 0; s <= 64; ++s) {
+        const Vec2 p = s <= 32 ? arc.position_at(f * s / 32.0) : contact + (end - contact) * ((s - 32) / 32.0);
         REQUIRE(wall_gap(p, arena) >= -1e-9);
         for (std::size_t j = 0; j < stepwise.size(); ++j)
           if (j != k) REQUIRE(distance(p, stepwise[j].position) >= 2 * kR - 1e-9);
       }
+      slid_steps += distance(contact, end) > 1e-9 ? 1 : 0;
     }
     // And once more as the survival world moves them: from each command's CommandArc and each heading's
     // (cos, sin), computed beforehand. All three must agree bit for bit.
@@ -276,7 +376,12 @@ int random_walk(const ArenaConfig& arena, std::uint64_t seed, int steps) {
     REQUIRE(survival::configuration_is_free(poses, kGeometry, arena, 1e-9));
     contact_steps += contact ? 1 : 0;
   }
-  return contact_steps;
+  return {contact_steps, slid_steps};
+}
+
+template <std::size_t N>
+int random_walk(const ArenaConfig& arena, std::uint64_t seed, int steps) {
+  return random_walk_counts<N>(arena, seed, steps).contact_steps;
 }
 
 }  // namespace
@@ -301,6 +406,21 @@ TEST_CASE("no overlap ever: the most robots an arena takes (kMaxRobots = 16), 2,
   const int contacts = random_walk<survival::kMaxRobots>(ArenaConfig{}, 16, 2000);
   INFO("steps with two robots in contact: " << contacts);
   CHECK(contacts > 1000);
+}
+
+TEST_CASE("no overlap ever with sliding contacts: 4 and 16 robots, random steps, slides checked along their path") {
+  ArenaConfig slide;
+  slide.contacts = survival::ContactModel::slide;
+  const auto four = random_walk_counts<4>(slide, 20110201, 20000);
+  INFO("steps with contact: " << four.contact_steps << ", robot-steps that slid: " << four.slid_steps);
+  CHECK(four.contact_steps > 200);  // 369 with this seed: sliding robots part sooner than stopping ones
+  CHECK(four.slid_steps > 500);
+  ArenaConfig small = slide;
+  small.width = 1.25;
+  small.height = 1.75;
+  CHECK(random_walk_counts<4>(small, 5, 20000).slid_steps > 1000);
+  const auto crowd = random_walk_counts<survival::kMaxRobots>(slide, 16, 2000);
+  CHECK(crowd.slid_steps > 500);
 }
 
 TEST_CASE("random_free_pose places robots inside the walls, apart, uniformly") {
@@ -376,6 +496,9 @@ TEST_CASE("invalid arena and geometry parameters are rejected with a named error
   a = {};
   a.contact_bisection_iterations = 0;
   rejects(a, {}, "contact_bisection_iterations");
+  a = ArenaConfig{};
+  a.contacts = static_cast<survival::ContactModel>(3);
+  rejects(a, {}, "contacts");
   RobotGeometry g;
   g.body_radius = 0.0;
   rejects({}, g, "body_radius");
