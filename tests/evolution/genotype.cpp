@@ -240,6 +240,23 @@ TEST_CASE("PaperGenotypeConfig varies sizes and ranges") {
   CHECK(layout.bound_upper(55) == inf);
 }
 
+TEST_CASE("PaperGenotypeConfig: alpha's bounds apart from its init range; w and v initialized apart") {
+  embevo::PaperGenotypeConfig config;
+  CHECK_FALSE(config.alpha_bounds.has_value());  // Section 3.5: "limited to their initial ranges"
+  config.alpha_bounds = embevo::Bounds::both(0.0, 1.0);  // Section 2.3.3's range of a learning rate
+  config.weight_init = embevo::GaussianInit{0.0, 0.0};
+  config.shaping_init = embevo::GaussianInit{1.5, 0.0};
+  const GenotypeLayout layout = embevo::paper_genotype_layout(config);
+  const int alpha = layout.segment("alpha").offset;
+  CHECK(layout.bound_upper(alpha) == 1.0);
+  CHECK(layout.bound_lower(alpha) == 0.0);
+  embevo::Rng rng(4);
+  const auto g = layout.random(rng);
+  CHECK(g[static_cast<std::size_t>(alpha)] <= 1.0 / 3.0);  // still initialized in [0, 1/3)
+  for (int i = 0; i < 5; ++i) CHECK(g[static_cast<std::size_t>(i)] == 0.0);    // w ~ N(0, 0)
+  for (int i = 5; i < 47; ++i) CHECK(g[static_cast<std::size_t>(i)] == 1.5);   // v ~ N(1.5, 0)
+}
+
 TEST_CASE("Bounds helpers") {
   CHECK(Bounds::none().clamp(-1e300) == -1e300);
   CHECK(Bounds::both(0.0, 1.0).clamp(1.5) == 1.0);

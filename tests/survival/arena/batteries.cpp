@@ -171,6 +171,52 @@ TEST_CASE("the capture distance is measured from the jaw: just inside captures, 
   CHECK(captures[0] == 1);
 }
 
+TEST_CASE("capture_half_angle: the pack must also lie within the window around the heading, seen from the centre") {
+  embevo::Rng rng(19);
+  BatteryConfig c;  // capture distance 0.08 m from the jaw at (1.11, 1)
+  c.capture_half_angle = kPi / 6;  // 30 degrees
+  BatteryField field(c);
+  park_all(field);
+  const std::array<Pose, 1> robots{Pose{{1.0, 1.0}, 0.0}};
+  const std::array<std::uint8_t, 1> magnet{1};
+  const std::array<int, 1> order{0};
+  std::array<int, 1> captures{};
+  // (1.11, 1.07): 0.07 m from the jaw, at atan(0.07 / 0.11) = 32.5 degrees from the heading: outside.
+  field.set_position(0, {1.11, 1.07});
+  CHECK(field.capture(robots, magnet, captures, order, kGeometry, kArena, rng) == 0);
+  // (1.14, 1.07): 0.076 m from the jaw, at atan(0.07 / 0.14) = 26.6 degrees: inside.
+  field.set_position(0, {1.14, 1.07});
+  CHECK(field.capture(robots, magnet, captures, order, kGeometry, kArena, rng) == 1);
+  // Without a window (pi, the default) the first position is captured.
+  BatteryField open(BatteryConfig{});
+  park_all(open);
+  open.set_position(0, {1.11, 1.07});
+  CHECK(open.capture(robots, magnet, captures, order, kGeometry, kArena, rng) == 1);
+}
+
+TEST_CASE("relocation_clearance keeps new packs at least that far from every robot's centre") {
+  embevo::Rng rng(20);
+  BatteryConfig c;
+  c.relocation_clearance = 0.4;
+  BatteryField field(c);
+  const std::array<Pose, 4> robots{Pose{{0.5, 0.5}, 0.0}, Pose{{2.0, 0.5}, 1.0}, Pose{{0.5, 2.0}, 2.0},
+                                   Pose{{1.25, 1.25}, 3.0}};
+  field.place_all(robots, kGeometry, kArena, rng);
+  double closest = 10.0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int k = trial % field.count();
+    field.relocate(k, robots, kGeometry, kArena, rng);
+    for (const Pose& r : robots) closest = std::min(closest, distance(field.position(k), r.position));
+  }
+  CHECK(closest >= 0.4);
+  CHECK(closest < 0.41);  // the rule binds: packs do come close to the limit
+  c.relocation_clearance = -0.1;
+  CHECK_THROWS_WITH(BatteryField(c), Catch::Contains("relocation_clearance"));
+  c = BatteryConfig{};
+  c.capture_half_angle = 0.0;
+  CHECK_THROWS_WITH(BatteryField(c), Catch::Contains("capture_half_angle"));
+}
+
 TEST_CASE("of several packs at the jaw the closest is captured, one per robot per step") {
   embevo::Rng rng(10);
   BatteryField field(kTestConfig);

@@ -308,3 +308,19 @@ TEST_CASE("mating: with the headings' (cos, sin) given, the outcome and the draw
   }
   CHECK(matings > 400);  // the scenes do produce matings (2 per mating): the comparison is not vacuous
 }
+
+TEST_CASE("MatingCooldown::advance: steps passed without control count down the cooldown, saturating at 0") {
+  survival::MatingCooldown c(50);
+  c.start();
+  c.advance(0);
+  CHECK(c.remaining() == 50);
+  c.advance(20);
+  CHECK(c.remaining() == 30);
+  CHECK(c.active());
+  c.advance(30);
+  CHECK(c.remaining() == 0);
+  CHECK_FALSE(c.active());
+  c.start();
+  c.advance(1000);
+  CHECK(c.remaining() == 0);
+}

@@ -168,6 +168,45 @@ TEST_CASE("mating memory: updated by the face when visible, else by the tail LED
   CHECK(memory.robot.steps_unseen() == 4);
 }
 
+TEST_CASE("MatingTargetRule::nearest: the nearer of the closest face and tail LED is the mating target") {
+  const Sighting face{true, degrees(10.0), 0.7};
+  const Sighting tail{true, degrees(-20.0), 0.3};
+  TargetMemory memory;
+  EncoderConfig nearest;
+  nearest.mating_target = MatingTargetRule::nearest;
+  // Face first (the default): the face, though farther.
+  const auto s = mating_state(face, tail, memory);
+  CHECK(s.selector == mating_selector::face);
+  // Nearest: the tail LED, with its d_max of 1.2 m.
+  const auto n = mating_state(face, tail, memory, nearest);
+  CHECK(n.selector == mating_selector::tail_led);
+  CHECK(n.x[0] == Approx((-20.0 + 75.0) / 150.0));
+  CHECK(n.x[1] == Approx(1.0 - 0.3 / 1.2));
+  CHECK(&mating_target(face, tail, MatingTargetRule::nearest) == &tail);
+  // A tie goes to the face; so does a nearer face.
+  const Sighting tie{true, 0.0, 0.7};
+  CHECK(mating_state(face, tie, memory, nearest).selector == mating_selector::face);
+  CHECK(mating_state(Sighting{true, 0.0, 0.2}, tail, memory, nearest).selector == mating_selector::face);
+  // The robot memory follows the same target: the tail's negative side.
+  PerceptionMemory m;
+  m.update(Percept{{}, tail, face}, MatingTargetRule::nearest);
+  m.update(Percept{}, MatingTargetRule::nearest);
+  CHECK(m.robot.special_state() == not_visible::seen_at_negative_angle);
+}
+
+TEST_CASE("selector_beyond_range_not_visible: a target seen beyond its d_max reads -1 in x3..x5") {
+  Percept p;
+  p.battery = {true, 0.0, 1.25};  // past d_max = 1.2 (noise)
+  p.face = {true, 0.0, 0.5};
+  EncoderConfig c;
+  CHECK(network_input(p, 250.0, 500.0, c)[2] == 0.0);  // clamped
+  c.selector_beyond_range_not_visible = true;
+  const auto x = network_input(p, 250.0, 500.0, c);
+  CHECK(x[2] == -1.0);
+  CHECK(x[3] == -1.0);  // not visible at all
+  CHECK(x[4] == Approx(1.0 - 0.5 / 0.8));
+}
+
 TEST_CASE("network_input: x = (1, E/E_max, battery, tail LED, face distances), -1 when not visible") {
   Percept p;
   p.battery = seen(15.0, 0.6);

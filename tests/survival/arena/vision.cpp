@@ -337,6 +337,55 @@ TEST_CASE("no occlusion: a battery behind another robot is still seen") {
   CHECK(b.distance == Approx(1.0));
 }
 
+TEST_CASE("occlusion: a robot body between the camera and a target hides it; its own body does not") {
+  VisionConfig c = noise_free();
+  c.occlusion = true;
+  const std::array<std::uint8_t, 3> leds{1, 1, 1};
+  SECTION("a battery behind a robot, and one under a robot, are hidden; one beside it is seen") {
+    const std::array<Pose, 2> robots{observer, Pose{seen_at(observer, 0.0, 0.5), 0.0}};
+    const std::array<Vec2, 1> behind{seen_at(observer, 0.0, 1.0)};
+    CHECK_FALSE(see(robots, std::span(leds).first(2), behind, c).battery.visible);
+    const std::array<Vec2, 1> under{seen_at(observer, 0.0, 0.55)};  // 5 cm from the blocker's centre
+    CHECK_FALSE(see(robots, std::span(leds).first(2), under, c).battery.visible);
+    // At 20° the line passes 1.0 sin 20° ... the blocker's centre is 0.5 m ahead: its distance to the line
+    // of sight at 20° is 0.5 sin 20° = 0.171 m > r = 0.11, so the pack is seen.
+    const std::array<Vec2, 1> beside{seen_at(observer, 20.0, 1.0)};
+    CHECK(see(robots, std::span(leds).first(2), beside, c).battery.visible);
+    // Without occlusion the hidden ones are seen.
+    CHECK(see(robots, std::span(leds).first(2), behind).battery.visible);
+  }
+  SECTION("a robot's own body never hides its tail LED or its face; a third robot in between does") {
+    // Robot 1 faces the observer from 0.6 m: its face and (over its own body) its tail LED are seen.
+    const Vec2 face = seen_at(observer, 0.0, 0.6);
+    const Pose other = robot_with_face_at(face, observer.to_world(geometry.camera), 0.0);
+    const std::array<Pose, 2> two{observer, other};
+    const Percept p = see(two, std::span(leds).first(2), std::span<const Vec2>{}, c);
+    CHECK(p.face.visible);
+    CHECK(p.tail.visible);
+    // A third robot halfway hides both.
+    const std::array<Pose, 3> three{observer, other, Pose{seen_at(observer, 0.0, 0.3), 1.0}};
+    const Percept q = see(three, leds, std::span<const Vec2>{}, c);
+    CHECK_FALSE((q.tail.visible && q.tail.distance > 0.5));  // robot 1's LED is hidden (robot 2's own may show)
+    CHECK_FALSE((q.face.visible && q.face.distance > 0.5));
+  }
+}
+
+TEST_CASE("geometric falloff: R (edge / R)^t between 45° and 75°") {
+  VisionConfig c;
+  c.falloff = RangeFalloff::geometric;
+  CHECK(detection_range(degrees(45.0), 1.2, c) == Approx(1.2));
+  CHECK(detection_range(degrees(60.0), 1.2, c) == Approx(std::sqrt(1.2 * 0.2)));  // t = 1/2: 0.4899 m
+  CHECK(detection_range(degrees(75.0), 1.2, c) == Approx(0.2));
+  CHECK(detection_range(degrees(52.5), 0.8, c) == Approx(0.8 * std::pow(0.25, 0.25)));
+  CHECK(detection_range(degrees(75.1), 1.2, c) == 0.0);
+  // The camera follows it: a battery at 60° and 0.6 m is seen with the linear falloff (0.7 m), not here.
+  CHECK(battery_seen(seen_at(observer, 60.0, 0.6)).visible);
+  VisionConfig g = noise_free();
+  g.falloff = RangeFalloff::geometric;
+  CHECK_FALSE(battery_seen(seen_at(observer, 60.0, 0.6), g).visible);
+  CHECK(battery_seen(seen_at(observer, 60.0, 0.45), g).visible);
+}
+
 TEST_CASE("rotated observers: the frame follows the heading") {
   const VisionConfig c = noise_free();
   for (const double heading : {0.7, -2.4, 3.1}) {

@@ -291,6 +291,23 @@ TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[surviv
     c.run.seed = 18446744073709551615ULL;  // the largest seed survives (JSON unsigned)
     c.run.threads = 3;
     c.run.save_every = 7;
+    // The model's open readings (docs/MODEL.md), each away from its default.
+    c.genotype.shaping_init = {0.02, 0.25};
+    c.genotype.alpha_bounds = embevo::Bounds::both(0.0, 1.0);
+    c.task.cooldown_mating = CooldownMating::mating_without_mating_action;
+    c.task.cooldown_clock = CooldownClock::world;
+    c.task.cooldown_answers = !c.task.cooldown_answers;
+    c.task.cooldown_carries_over = !c.task.cooldown_carries_over;
+    c.learning.step_divisor = embevo::StepDivisor::active_features;
+    c.learning.special_tiles = embevo::SpecialTiles::per_tiling;
+    c.arena.contacts = c.arena.contacts == ContactModel::stop ? ContactModel::slide : ContactModel::stop;
+    c.arena.blocked_step_turns = !c.arena.blocked_step_turns;
+    c.batteries.capture_half_angle = degrees(40.0);
+    c.batteries.relocation_clearance = 0.35;
+    c.vision.falloff = RangeFalloff::geometric;
+    c.vision.occlusion = !c.vision.occlusion;
+    c.encoder.mating_target = MatingTargetRule::nearest;
+    c.encoder.selector_beyond_range_not_visible = !c.encoder.selector_beyond_range_not_visible;
 
     const json j = write(c);
     const SurvivalConfig back = read(j);
@@ -306,6 +323,23 @@ TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[surviv
     CHECK(back.batteries.count == 5);
     CHECK(back.robot.face.y == 0.001);
     CHECK(back.run.seed == 18446744073709551615ULL);
+    CHECK(back.genotype.shaping_init.stddev == 0.25);
+    REQUIRE(back.genotype.alpha_bounds.has_value());
+    CHECK(back.genotype.alpha_bounds->upper == 1.0);
+    CHECK(back.task.cooldown_mating == CooldownMating::mating_without_mating_action);
+    CHECK(back.task.cooldown_clock == CooldownClock::world);
+    CHECK(back.task.cooldown_answers == c.task.cooldown_answers);
+    CHECK(back.task.cooldown_carries_over == c.task.cooldown_carries_over);
+    CHECK(back.learning.step_divisor == embevo::StepDivisor::active_features);
+    CHECK(back.learning.special_tiles == embevo::SpecialTiles::per_tiling);
+    CHECK(back.arena.contacts == c.arena.contacts);
+    CHECK(back.arena.blocked_step_turns == c.arena.blocked_step_turns);
+    CHECK(back.batteries.capture_half_angle == c.batteries.capture_half_angle);
+    CHECK(back.batteries.relocation_clearance == 0.35);
+    CHECK(back.vision.falloff == RangeFalloff::geometric);
+    CHECK(back.vision.occlusion == c.vision.occlusion);
+    CHECK(back.encoder.mating_target == MatingTargetRule::nearest);
+    CHECK(back.encoder.selector_beyond_range_not_visible == c.encoder.selector_beyond_range_not_visible);
     // Angles of 12 significant digits in degrees come back exactly.
     CHECK(back.vision.full_range_half_angle == c.vision.full_range_half_angle);
     CHECK(back.vision.angle_noise_sd == c.vision.angle_noise_sd);

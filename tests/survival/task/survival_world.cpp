@@ -745,3 +745,120 @@ TEST_CASE("SurvivalWorld: an unknown trace kind is rejected at construction, not
   c.learning.traces = "dutch";
   CHECK_THROWS_AS(SurvivalWorld(c, embevo::paper_genotype_layout(), 1), std::invalid_argument);
 }
+
+namespace {
+
+// Steps until robot 0 and robot 1 mate (at most `limit` steps); returns the step count, or -1.
+int step_until_mated(Driver& d, int limit) {
+  for (int t = 1; t <= limit; ++t) {
+    d.step();
+    if (d.outcome(0).mating_partner >= 0) return t;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("SurvivalWorld: with cooldown_answers an agent in its cooldown still answers (Section 3.3)",
+          "[survival_world]") {
+  // Both always select mating. After their mating only robot 1 captures a pack, so its cooldown ends; robot 0's
+  // runs on. Robot 1 initiates again: robot 0 answers although cooling down, and its cooldown restarts.
+  SurvivalConfig c = still_config(2);
+  c.task.cooldown_answers = true;
+  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  Driver d(c, 32, {always_mating(layout), always_mating(layout)});
+  face_to_face(d.world);
+  park_batteries(d.world);
+  d.world.refresh_senses();
+  REQUIRE(step_until_mated(d, 500) > 0);
+  d.step();
+  d.battery_on_jaw(0, 1);
+  d.world.refresh_senses();
+  d.step();
+  REQUIRE(d.outcome(1).task_events == 1);
+  REQUIRE(d.agent(0).cooldown.active());
+  REQUIRE_FALSE(d.agent(1).cooldown.active());
+  CHECK_FALSE(d.world.tail_led_on(0));  // the LED stays off during the cooldown, answering or not
+  int t = 0;
+  while (t < 45 && d.outcome(0).mating_partner < 0) {
+    d.step();
+    ++t;
+    CHECK(d.agent(0).module == foraging_module);  // robot 0 itself cannot run its mating behaviour
+  }
+  REQUIRE(d.outcome(0).mating_partner == 1);  // before robot 0's 50 steps are over
+  CHECK(d.agent(1).action == kMatingAction);
+  CHECK(d.agent(1).module == mating_module);
+  CHECK(d.agent(0).cooldown.remaining() == 50);
+}
+
+TEST_CASE("SurvivalWorld: cooldown_mating = mating_without_mating_action runs the mating module without action 0",
+          "[survival_world]") {
+  SurvivalConfig c = still_config(2);
+  c.task.cooldown_mating = CooldownMating::mating_without_mating_action;
+  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  Driver d(c, 33, {always_mating(layout), always_foraging(layout)});
+  face_to_face(d.world);
+  park_batteries(d.world);
+  d.world.refresh_senses();
+  REQUIRE(step_until_mated(d, 500) > 0);
+  std::array<int, kMatingActions> counts{};
+  for (int k = 1; k <= 50; ++k) {
+    d.step();
+    REQUIRE(d.agent(0).module == mating_module);
+    ++counts[static_cast<std::size_t>(d.agent(0).action)];
+    CHECK(d.outcome(0).mating_partner == -1);
+  }
+  CHECK(counts[kMatingAction] == 0);
+  for (int a = 1; a < kMatingActions; ++a) CHECK(counts[static_cast<std::size_t>(a)] > 0);  // 50 uniform draws over 6
+  // Out of the cooldown the mating action is back.
+  CHECK(step_until_mated(d, 500) > 0);
+}
+
+TEST_CASE("SurvivalWorld: the cooldown's clock and its carry-over across time-sharings", "[survival_world]") {
+  // Agent A on robot 0 mates with robot 1, controls 10 more steps (40 left), then agent B controls robot 0 for
+  // 30 steps, then A again. Agent clock: A resumes with 40 left; world clock: 40 - 30 = 10 left; without
+  // carry-over the cooldown ends with A's time-sharing.
+  struct Case {
+    CooldownClock clock;
+    bool carries_over;
+    int remaining_when_back;
+  };
+  for (const Case k : {Case{CooldownClock::agent, true, 40}, Case{CooldownClock::world, true, 10},
+                       Case{CooldownClock::agent, false, 0}}) {
+    SurvivalConfig c = still_config(2);
+    c.task.cooldown_clock = k.clock;
+    c.task.cooldown_carries_over = k.carries_over;
+    const auto layout = embevo::paper_genotype_layout(c.genotype);
+    Driver d(c, 35, {always_mating(layout), always_foraging(layout)});
+    face_to_face(d.world);
+    park_batteries(d.world);
+    d.world.refresh_senses();
+    REQUIRE(step_until_mated(d, 500) > 0);
+    for (int t = 0; t < 10; ++t) d.step();
+    REQUIRE(d.agent(0).cooldown.remaining() == 40);
+    // Agent B (a fresh agent, foraging) takes robot 0 for 30 steps; A waits.
+    SurvivalAgent a = d.agents[0];
+    d.agents[0] = d.world.make_agent();
+    d.world.begin_lifetime(d.agents[0], always_foraging(layout));
+    d.first = true;
+    for (int t = 0; t < 30; ++t) d.step();
+    d.agents[0] = a;
+    d.first = true;
+    d.step();  // A's first step back: the cooldown is caught up before it decides, then ticks once
+    CHECK(d.agent(0).cooldown.remaining() == std::max(k.remaining_when_back - 1, 0));
+    CHECK(d.agent(0).module == (k.remaining_when_back > 0 ? foraging_module : mating_module));
+  }
+}
+
+TEST_CASE("SurvivalWorld: the learning readings reach the learners and the coders", "[survival_world]") {
+  SurvivalConfig c;
+  c.learning.step_divisor = embevo::StepDivisor::active_features;
+  c.learning.special_tiles = embevo::SpecialTiles::per_tiling;
+  const SurvivalWorld world(c, embevo::paper_genotype_layout(c.genotype), 3);
+  const SurvivalAgent agent = world.make_agent();
+  CHECK(agent.foraging.step_divisor() == embevo::StepDivisor::active_features);
+  CHECK(agent.mating.step_divisor() == embevo::StepDivisor::active_features);
+  CHECK(world.foraging_coder().num_features() == 180 + 9);
+  CHECK(world.mating_coder().num_features() == 360 + 9);
+  CHECK(world.foraging_coder().active(embevo::FeatureState<2>::special_state(1)).size() == 3);
+}

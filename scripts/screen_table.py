@@ -1,0 +1,155 @@
+#!/usr/bin/python3
+"""The screening table of the reproduction study (docs/RESULTS.md, "Screening"): one row per variant and
+selection scheme, from `survival` output folders.
+
+Usage: screen_table.py [--generations 50,100,150] [--markdown] NAME=DIR [NAME=DIR ...]
+
+For each DIR/generations.csv and each selection scheme in it:
+  sustainable   the first generation at which the mean over runs of the agents' mean reproductive matings
+                reaches 0.5 (Section 4.1's threshold), and "sustained": the first from which its 5-generation
+                moving mean never falls below 0.5 again;
+  at each G     reproductive matings, matings and batteries per agent: per run the mean over generations
+                G-9..G, then the mean over runs +- its standard error (std over runs / sqrt(runs));
+  tau           the median over runs of the per-run mean of tau_median over generations G-9..G, at the last G.
+Standard library only (Debian's /usr/bin/python3).
+"""
+import csv
+import math
+import statistics
+import sys
+from collections import defaultdict
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def per_run_series(rows, selection, key):
+    """{run: {generation: value}}"""
+    out = defaultdict(dict)
+    for r in rows:
+        if r["selection"] == selection:
+            out[int(r["run"])][int(r["generation"])] = float(r[key])
+    return out
+
+
+def mean_over_runs(series):
+    gens = sorted(set().union(*[set(s) for s in series.values()]))
+    return {g: statistics.fmean([s[g] for s in series.values() if g in s]) for g in gens}
+
+
+def first_at_least(curve, threshold):
+    for g in sorted(curve):
+        if curve[g] >= threshold:
+            return g
+    return None
+
+
+def sustained_from(curve, threshold, window=5):
+    gens = sorted(curve)
+    moving = {}
+    for i, g in enumerate(gens):
+        part = [curve[h] for h in gens[i:i + window]]
+        if len(part) == window:
+            moving[g] = statistics.fmean(part)
+    result = None
+    for g in sorted(moving, reverse=True):
+        if moving[g] >= threshold:
+            result = g
+        else:
+            break
+    return result
+
+
+def window_stats(series, g, width=10):
+    """Mean over runs of each run's mean over generations g-width+1..g, and its standard error."""
+    per_run = []
+    for s in series.values():
+        vals = [s[h] for h in range(g - width + 1, g + 1) if h in s]
+        if vals:
+            per_run.append(statistics.fmean(vals))
+    if not per_run:
+        return None, None
+    m = statistics.fmean(per_run)
+    se = statistics.stdev(per_run) / math.sqrt(len(per_run)) if len(per_run) > 1 else float("nan")
+    return m, se
+
+
+def tau_median(series, g, width=10):
+    per_run = []
+    for s in series.values():
+        vals = [s[h] for h in range(g - width + 1, g + 1) if h in s]
+        if vals:
+            per_run.append(statistics.fmean(vals))
+    return statistics.median(per_run) if per_run else None
+
+
+def fmt(m, se, digits=2):
+    if m is None:
+        return "-"
+    if se is None or math.isnan(se):
+        return f"{m:.{digits}f}"
+    return f"{m:.{digits}f} ± {se:.{digits}f}"
+
+
+def main(argv):
+    generations = [50, 100, 150]
+    markdown = False
+    variants = []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a == "--generations":
+            generations = [int(x) for x in argv[i + 1].split(",")]
+            i += 2
+            continue
+        if a == "--markdown":
+            markdown = True
+            i += 1
+            continue
+        if "=" not in a:
+            sys.exit(f"screen_table.py: expected NAME=DIR, got {a!r}")
+        name, folder = a.split("=", 1)
+        variants.append((name, folder))
+        i += 1
+    if not variants:
+        sys.exit(__doc__)
+
+    header = ["variant", "selection", "runs", "sustainable", "sustained"]
+    for g in generations:
+        header += [f"repro {g}", f"matings {g}", f"batteries {g}"]
+    header += [f"tau median {generations[-1]}"]
+    lines = []
+    for name, folder in variants:
+        try:
+            rows = read_rows(f"{folder}/generations.csv")
+        except OSError as e:
+            sys.exit(f"screen_table.py: {folder}/generations.csv: {e.strerror}")
+        for selection in sorted({r["selection"] for r in rows}):
+            repro = per_run_series(rows, selection, "reproductive_matings_mean")
+            matings = per_run_series(rows, selection, "matings_mean")
+            batteries = per_run_series(rows, selection, "batteries_mean")
+            tau = per_run_series(rows, selection, "tau_median")
+            curve = mean_over_runs(repro)
+            line = [name, selection, str(len(repro)), str(first_at_least(curve, 0.5) or "-"),
+                    str(sustained_from(curve, 0.5) or "-")]
+            for g in generations:
+                line += [fmt(*window_stats(repro, g)), fmt(*window_stats(matings, g)),
+                         fmt(*window_stats(batteries, g), digits=1)]
+            t = tau_median(tau, generations[-1])
+            line += ["-" if t is None else f"{t:.4f}"]
+            lines.append(line)
+    if markdown:
+        print("| " + " | ".join(header) + " |")
+        print("|" + "---|" * len(header))
+        for line in lines:
+            print("| " + " | ".join(line) + " |")
+    else:
+        w = csv.writer(sys.stdout)
+        w.writerow(header)
+        w.writerows(lines)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# The screening study of the reproduction (docs/RESULTS.md, "Screening"): every open reading of the paper and
+# every unspecified physical parameter, each alone against a base model, then combinations; one table.
+#
+# Usage: scripts/sensitivity.sh [--base PRESET] [--runs N] [--generations G] [--seed S] [--stage singles|combos|all]
+#                               [--out DIR] [--only NAME[,NAME...]]
+#   --base      the model every variant changes: a preset of examples/survival/presets/ (default: paper, the
+#               chosen defaults; stop_contacts is the first model). Variants are JSON overrides merged over it.
+#   --runs, --generations, --seed   per variant and scheme (default 8 x 150, seed 7)
+#   --stage     singles: each reading alone; combos: the combinations below; all (default): both
+#   --only      run just these variants (names as in the lists below)
+#   --out       output root (default out/sensitivity): one survival folder per variant, table.md, table.csv
+# Both selection schemes run for every variant. Runs already present (DIR/VARIANT/summary.json) are kept, so an
+# interrupted screen continues where it stopped. The table is written by scripts/screen_table.py.
+# Takes about 1 core-minute per variant and scheme at 8 x 150 (2.0 M agent-steps/s).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+base=paper
+runs=8
+generations=150
+seed=7
+stage=all
+out="$root/out/sensitivity"
+only=""
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --base) base=$2; shift 2 ;;
+    --runs) runs=$2; shift 2 ;;
+    --generations) generations=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    --stage) stage=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --only) only=$2; shift 2 ;;
+    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    *) echo "sensitivity.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
+  esac
+done
+preset="$root/examples/survival/presets/$base.json"
+[[ -f $preset ]] || { echo "sensitivity.sh: no preset $preset" >&2; exit 2; }
+
+build="$root/build"
+if [[ ! -x $build/examples/survival ]]; then
+  "$root/scripts/install-deps.sh"
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" --target survival -j "$(nproc)"
+fi
+survival="$build/examples/survival"
+
+# name|JSON override (merged over the base preset). "base" is the base model itself.
+singles=(
+  'base|{}'
+  'slide|{"arena":{"contacts":"slide"}}'
+  'stop|{"arena":{"contacts":"stop"}}'
+  'blocked_turns|{"arena":{"blocked_step_turns":true}}'
+  'cooldown_answers|{"task":{"cooldown_answers":true}}'
+  'cooldown_silent|{"task":{"cooldown_answers":false}}'
+  'cooldown_mating_module|{"task":{"cooldown_mating":"mating_without_mating_action"}}'
+  'cooldown_world_clock|{"task":{"cooldown_clock":"world"}}'
+  'cooldown_ends_with_turn|{"task":{"cooldown_carries_over":false}}'
+  'alpha_unit|{"genotype":{"alpha_bound":"unit_interval"}}'
+  'capture_0.05|{"arena":{"capture_distance":0.05}}'
+  'capture_0.11|{"arena":{"capture_distance":0.11}}'
+  'capture_window_45|{"arena":{"capture_half_angle_deg":45}}'
+  'relocate_away_0.3|{"arena":{"relocation_clearance":0.3}}'
+  'occlusion|{"vision":{"occlusion":true}}'
+  'falloff_geometric|{"vision":{"falloff":"geometric"}}'
+  'face_visible_60|{"vision":{"face_visible_half_angle_deg":60}}'
+  'mating_target_nearest|{"encoder":{"mating_target":"nearest"}}'
+  'selector_beyond_range|{"encoder":{"selector_beyond_range_not_visible":true}}'
+  'step_divisor_active|{"learning":{"step_divisor":"active_features"}}'
+  'special_per_tiling|{"learning":{"special_tiles":"per_tiling"}}'
+  'wheel_base_0.09|{"robot":{"wheel_base":0.09}}'
+  'wheel_base_0.15|{"robot":{"wheel_base":0.15}}'
+  'radius_0.09|{"robot":{"body_radius":0.09,"jaw":[0.09,0],"face":[0.09,0],"tail_led":[-0.08,0],"camera":[0.07,0],"ir_port":[0.08,-0.02]}}'
+  'camera_at_nose|{"robot":{"camera":[0.11,0]}}'
+  'ir_port_centre|{"robot":{"ir_port":[0.10,0]}}'
+  'shaping_init_0.3|{"genotype":{"shaping_init_stddev":0.3}}'
+)
+combos=(
+  'slide+answers|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true}}'
+  'slide+answers+step_active|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true},"learning":{"step_divisor":"active_features"}}'
+  'slide+answers+capture_0.11|{"arena":{"contacts":"slide","capture_distance":0.11},"task":{"cooldown_answers":true}}'
+  'slide+answers+step_active+occlusion|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true},"learning":{"step_divisor":"active_features"},"vision":{"occlusion":true}}'
+)
+case "$stage" in
+  singles) variants=("${singles[@]}") ;;
+  combos) variants=("${combos[@]}") ;;
+  all) variants=("${singles[@]}" "${combos[@]}") ;;
+  *) echo "sensitivity.sh: --stage must be singles, combos or all" >&2; exit 2 ;;
+esac
+
+mkdir -p "$out"
+table_args=()
+for entry in "${variants[@]}"; do
+  name=${entry%%|*}
+  override=${entry#*|}
+  if [[ -n $only && ",$only," != *",$name,"* ]]; then continue; fi
+  dir="$out/$name"
+  table_args+=("$name=$dir")
+  [[ -f $dir/summary.json ]] && continue
+  rm -rf "$dir"
+  config="$out/$name.json"
+  # The base preset with the override merged over it (Debian's python3, standard library only).
+  /usr/bin/python3 - "$preset" "$override" "$config" <<'EOF'
+import json, sys
+def merge(a, b):
+    for k, v in b.items():
+        a[k] = merge(a.get(k, {}), v) if isinstance(v, dict) else v
+    return a
+base = json.load(open(sys.argv[1]))
+json.dump(merge(base, json.loads(sys.argv[2])), open(sys.argv[3], "w"), indent=1)
+EOF
+  echo "== $name" >&2
+  "$survival" --config "$config" --selection both --runs "$runs" --generations "$generations" --seed "$seed" \
+    --threads "$(nproc)" --save-every 0 --quiet --out "$dir"
+done
+gens="50,100,$generations"
+[[ $generations -le 100 ]] && gens="50,$generations"
+/usr/bin/python3 "$root/scripts/screen_table.py" --generations "$gens" --markdown "${table_args[@]}" | tee "$out/table.md"
+/usr/bin/python3 "$root/scripts/screen_table.py" --generations "$gens" "${table_args[@]}" >"$out/table.csv"
