@@ -198,7 +198,10 @@ int main(int argc, char** argv) {
     const survival::SurvivalConfig small = survival::small_arena(config);
     const std::filesystem::path out(options.out);
     std::filesystem::create_directories(out);
-    survival::write_file_atomically(out / "config.json", survival::config_json(config));
+    // run.threads changes no result, so config.json records the default (as survival's does).
+    survival::SurvivalConfig written = config;
+    written.run.threads = survival::RunConfig{}.threads;
+    survival::write_file_atomically(out / "config.json", survival::config_json(written));
 
     const auto start = std::chrono::steady_clock::now();
     std::vector<TransferRun> runs(static_cast<std::size_t>(config.run.runs));

@@ -7,6 +7,9 @@
 #   MODE=compare  Requires folders A and B to hold byte-identical copies of every file of FILES and of every
 #                 populations/*.json, the same population file names in both, EXPECT_POPULATIONS of them.
 #   MODE=csv      Requires FILE to start with the line HEADER_PREFIX... and to have LINES lines in all.
+#   MODE=golden   Requires every file of FILES in OUT to be byte-identical to its copy in GOLDEN; with the
+#                 environment variable EMBEVO_UPDATE_GOLDEN set, copies them to GOLDEN instead (after a deliberate
+#                 model change, explained in the commit).
 #   MODE=error    Writes CONFIG_TEXT (if given) to CONFIG_FILE, runs PROGRAM with ARGS, and requires a non-zero
 #                 exit code, exactly one line on stderr containing every item of EXPECT_IN_STDERR, and that
 #                 the folder NOT_CREATED (if given) does not exist afterwards.
@@ -72,6 +75,26 @@ elseif(MODE STREQUAL "compare")
   endforeach()
   message(STATUS "identical: ${files} and ${count} population files")
 
+elseif(MODE STREQUAL "golden")
+  require_defined(OUT GOLDEN FILES)
+  split_list(files "${FILES}")
+  foreach(f IN LISTS files)
+    if(NOT EXISTS "${OUT}/${f}")
+      message(FATAL_ERROR "missing ${OUT}/${f}")
+    endif()
+    if(DEFINED ENV{EMBEVO_UPDATE_GOLDEN})
+      file(COPY_FILE "${OUT}/${f}" "${GOLDEN}/${f}")
+      message(WARNING "updated ${GOLDEN}/${f}")
+      continue()
+    endif()
+    execute_process(COMMAND "${CMAKE_COMMAND}" -E compare_files "${OUT}/${f}" "${GOLDEN}/${f}" RESULT_VARIABLE differ)
+    if(NOT differ EQUAL 0)
+      message(FATAL_ERROR "${OUT}/${f} differs from the golden ${GOLDEN}/${f} (regenerate with "
+                          "EMBEVO_UPDATE_GOLDEN=1 ctest -R golden after a deliberate model change)")
+    endif()
+  endforeach()
+  message(STATUS "identical to the golden files: ${files}")
+
 elseif(MODE STREQUAL "csv")
   require_defined(FILE LINES HEADER_PREFIX)
   if(NOT EXISTS "${FILE}")
@@ -119,5 +142,5 @@ elseif(MODE STREQUAL "error")
   message(STATUS "rejected as expected (exit ${result}): ${line}")
 
 else()
-  message(FATAL_ERROR "compare_outputs.cmake: unknown MODE \"${MODE}\" (run, compare, csv, error)")
+  message(FATAL_ERROR "compare_outputs.cmake: unknown MODE \"${MODE}\" (run, compare, golden, csv, error)")
 endif()

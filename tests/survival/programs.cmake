@@ -114,6 +114,25 @@ function(embevo_add_survival_program_tests)
       "-DHEADER_PREFIX=run,trial,robot,shaping,matings,batteries,steps_lived" -P ${script})
   set_tests_properties(transfer_program_csv PROPERTIES FIXTURES_REQUIRED transfer_program_out)
 
+  # transfer's golden output (docs/RESULTS.md's transfer test in small): 2 runs of 5 + 5 generations, 5 test
+  # lifetimes per condition. It covers matings in both conditions, early deaths and full lifetimes. Written with
+  # 2 threads and with 1: transfer.csv and config.json must not depend on the thread count, and must be the
+  # stored ones (a change of the model regenerates them: EMBEVO_UPDATE_GOLDEN=1 ctest -R transfer_golden).
+  set(transfer_golden "--runs|2|--trials|5|--phase1|5|--phase2|5|--seed|1|--quiet")
+  foreach(threads 1 2)
+    add_test(NAME transfer_golden_threads${threads}
+      COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:transfer>"
+        "-DARGS=${transfer_golden}|--threads|${threads}|--out|${dir}/transfer_golden${threads}"
+        "-DCLEAN=${dir}/transfer_golden${threads}" "-DOUT=${dir}/transfer_golden${threads}"
+        "-DEXPECT_FILES=config.json|transfer.csv|transfer_summary.json" -P ${script})
+    set_tests_properties(transfer_golden_threads${threads} PROPERTIES FIXTURES_SETUP transfer_golden_out${threads})
+    add_test(NAME transfer_golden_output_threads${threads}
+      COMMAND ${CMAKE_COMMAND} -DMODE=golden "-DOUT=${dir}/transfer_golden${threads}"
+        "-DGOLDEN=${CMAKE_CURRENT_FUNCTION_LIST_DIR}/golden/transfer" "-DFILES=transfer.csv|config.json" -P ${script})
+    set_tests_properties(transfer_golden_output_threads${threads} PROPERTIES
+      FIXTURES_REQUIRED transfer_golden_out${threads})
+  endforeach()
+
   # analyze on the survival output: 2 schemes x 2 saved generations = 4 (selection, generation) groups.
   add_test(NAME analyze_program
     COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:analyze>" "-DARGS=${dir}/threads1"
