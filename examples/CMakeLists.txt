@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 add_executable(rl_demo rl_demo.cpp)
 target_link_libraries(rl_demo PRIVATE embevo::embevo embevo_settings)
 
-foreach(program survival transfer analyze scene bounds)
+foreach(program survival transfer analyze scene bounds learning_curves)
   add_executable(${program} survival/${program}.cpp)
   target_include_directories(${program} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${program} PRIVATE embevo::embevo embevo_settings Threads::Threads)

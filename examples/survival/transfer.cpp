@@ -11,6 +11,7 @@
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
+#include <embevo/evolution/lifetime_evaluation.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -70,39 +72,11 @@ std::vector<TrialResult> test_lifetime(const survival::SurvivalConfig& config, c
   survival::SurvivalConfig c = config;
   c.learning.shaping = shaping;
   survival::SurvivalWorld world(c, layout, seed);
-  const int n = world.num_robots();
-  std::vector<survival::SurvivalAgent> agents;
-  for (int r = 0; r < n; ++r) {
-    agents.push_back(world.make_agent());
-    world.begin_lifetime(agents.back(), genotypes[static_cast<std::size_t>(r)]);
-  }
-  std::vector<survival::SurvivalWorld::Slot> slots(static_cast<std::size_t>(n));
-  std::vector<double> energy(static_cast<std::size_t>(n), c.evolution.initial_energy);
-  std::vector<TrialResult> result(static_cast<std::size_t>(n));
-  std::vector<bool> alive(static_cast<std::size_t>(n), true);
-  const int lifetime = c.evolution.num_time_sharings * c.evolution.time_sharing_steps;
-  for (int t = 0; t < lifetime; ++t) {
-    for (int r = 0; r < n; ++r) {
-      auto& s = slots[static_cast<std::size_t>(r)];
-      const bool live = alive[static_cast<std::size_t>(r)];
-      s = survival::SurvivalWorld::Slot{};
-      s.agent = live ? &agents[static_cast<std::size_t>(r)] : nullptr;
-      s.genotype = live ? &genotypes[static_cast<std::size_t>(r)] : nullptr;
-      s.energy = energy[static_cast<std::size_t>(r)];
-      s.max_energy = c.evolution.max_energy;
-      s.first_step = t == 0;
-    }
-    world.step(slots);
-    for (int r = 0; r < n; ++r) {
-      const auto i = static_cast<std::size_t>(r);
-      if (!alive[i]) continue;
-      const auto& o = slots[i].outcome;
-      energy[i] = std::min(energy[i] + o.energy_delta, c.evolution.max_energy);
-      result[i].batteries += o.task_events;
-      result[i].matings += o.mating_partner >= 0 ? 1 : 0;
-      result[i].steps_lived = t + 1;
-      if (energy[i] < 0) alive[i] = false;
-    }
+  const embevo::LifetimeConfig lifetime{c.evolution.num_time_sharings * c.evolution.time_sharing_steps,
+                                        c.evolution.initial_energy, c.evolution.max_energy};
+  std::vector<TrialResult> result;
+  for (const auto& r : embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes), lifetime)) {
+    result.push_back({r.matings, r.task_events, r.steps_lived});
   }
   return result;
 }

@@ -23,6 +23,7 @@
 #include <embevo/evolution/embodied_evolution.hpp>
 #include <embevo/evolution/genetic_operators.hpp>
 #include <embevo/evolution/genotype.hpp>
+#include <embevo/evolution/lifetime_evaluation.hpp>
 #include <embevo/evolution/observer.hpp>
 #include <embevo/evolution/reproduction_condition.hpp>
 #include <embevo/evolution/world.hpp>

@@ -13,7 +13,8 @@
 #   analyze:  on the survival --threads 1 output.
 
 function(embevo_add_survival_program_tests)
-  if(NOT TARGET survival OR NOT TARGET transfer OR NOT TARGET analyze)
+  if(NOT TARGET survival OR NOT TARGET transfer OR NOT TARGET analyze OR NOT TARGET bounds OR
+     NOT TARGET learning_curves)
     return()
   endif()
   set(script "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/compare_outputs.cmake")
@@ -132,6 +133,32 @@ function(embevo_add_survival_program_tests)
     set_tests_properties(transfer_golden_output_threads${threads} PROPERTIES
       FIXTURES_REQUIRED transfer_golden_out${threads})
   endforeach()
+
+  # bounds: 2 controllers x 3 lifetimes x 4 robots = 24 rows; learning_curves on a saved population of the
+  # survival run: 1200 steps in bins of 300 = 4 rows.
+  add_test(NAME bounds_program
+    COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:bounds>"
+      "-DARGS=--lifetimes|3|--controllers|oracle_forager,oracle_mater|--threads|2|--quiet|--out|${dir}/bounds"
+      "-DCLEAN=${dir}/bounds" "-DOUT=${dir}/bounds" "-DEXPECT_FILES=bounds.csv|bounds_summary.json" -P ${script})
+  set_tests_properties(bounds_program PROPERTIES FIXTURES_SETUP bounds_program_out)
+  add_test(NAME bounds_program_csv
+    COMMAND ${CMAKE_COMMAND} -DMODE=csv "-DFILE=${dir}/bounds/bounds.csv" -DLINES=25
+      "-DHEADER_PREFIX=controller,lifetime,robot,captures,matings" -P ${script})
+  set_tests_properties(bounds_program_csv PROPERTIES FIXTURES_REQUIRED bounds_program_out)
+  add_test(NAME bounds_program_rejects_an_unknown_controller
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:bounds>"
+      "-DARGS=--controllers|psychic|--out|${dir}/bounds_bad" "-DEXPECT_IN_STDERR=psychic"
+      "-DNOT_CREATED=${dir}/bounds_bad" -P ${script})
+  add_test(NAME learning_curves_program
+    COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:learning_curves>"
+      "-DARGS=--population|${dir}/threads1/populations/embodied_run000_gen0002.json|--agents|3|--trials|4|--bin|300|--quiet|--out|${dir}/curves"
+      "-DCLEAN=${dir}/curves" "-DOUT=${dir}/curves" "-DEXPECT_FILES=learning_curve.csv" -P ${script})
+  set_tests_properties(learning_curves_program PROPERTIES FIXTURES_REQUIRED survival_program_out1
+    FIXTURES_SETUP learning_curves_out)
+  add_test(NAME learning_curves_program_csv
+    COMMAND ${CMAKE_COMMAND} -DMODE=csv "-DFILE=${dir}/curves/learning_curve.csv" -DLINES=5
+      "-DHEADER_PREFIX=bin_start,bin_end,captures_per_bin" -P ${script})
+  set_tests_properties(learning_curves_program_csv PROPERTIES FIXTURES_REQUIRED learning_curves_out)
 
   # analyze on the survival output: 2 schemes x 2 saved generations = 4 (selection, generation) groups.
   add_test(NAME analyze_program

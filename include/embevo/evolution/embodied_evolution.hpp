@@ -233,7 +233,7 @@ class EmbodiedEvolution {
       st.reward_sum += out.reward;
 
       double& energy = energy_[i];
-      energy = std::min(energy + out.energy_delta, e_max);  // Algorithm 2 line 13
+      energy = updated_energy(energy, out.energy_delta, e_max);  // Algorithm 2 line 13
 
       if (out.mating_partner >= 0) {  // ExistGen(G_rec), Algorithm 1 line 13
         const Genotype* received = slots_[static_cast<std::size_t>(out.mating_partner)].genotype;
@@ -247,7 +247,7 @@ class EmbodiedEvolution {
         }
       }
 
-      if (energy < 0.0) alive_[i] = 0;  // lines 16-17
+      if (energy_depleted(energy)) alive_[i] = 0;  // lines 16-17
     }
 
     // Time-sharing bookkeeping, only for the robots that acted in this step.

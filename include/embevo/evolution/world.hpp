@@ -39,6 +39,15 @@ struct RobotSlot {
   StepOutcome outcome;                 // written by the world
 };
 
+// UpdateEnergy (Algorithm 2 line 13) with the cap of Section 3.4: E <- min(E + dE, E_max).
+[[nodiscard]] constexpr double updated_energy(double energy, double delta, double max_energy) noexcept {
+  const double e = energy + delta;
+  return max_energy < e ? max_energy : e;  // std::min(e, max_energy)
+}
+
+// Algorithm 1 lines 16-17: an agent whose energy fell below 0 dies.
+[[nodiscard]] constexpr bool energy_depleted(double energy) noexcept { return energy < 0.0; }
+
 // A world that N_sub robots act in, each under the virtual agent the scheduler assigns to it.
 //  - Agent: the per-virtual-agent controller state (learners, selector, cooldowns...). The scheduler allocates
 //    N_sub x N_va of them once, with make_agent(), and keeps them for the whole run.
