@@ -11,8 +11,9 @@ option(EMBEVO_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" O
 option(EMBEVO_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(EMBEVO_SANITIZE "Build the project's own targets with AddressSanitizer and UBSan" OFF)
 
+# The library needs Eigen alone. nlohmann_json is the examples' and tests' (configuration and output files), found
+# where they are built.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.11 REQUIRED)
 
 # The public, header-only target. It carries no warning flags or sanitizers: those are the project's own.
 add_library(embevo INTERFACE)
@@ -21,7 +22,7 @@ target_include_directories(embevo INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(embevo INTERFACE cxx_std_20)
-target_link_libraries(embevo INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(embevo INTERFACE Eigen3::Eigen)
 
 if(EMBEVO_BUILD_TESTS OR EMBEVO_BUILD_EXAMPLES OR EMBEVO_BUILD_BENCHMARKS)
   include(cmake/embevo_settings.cmake)

@@ -4,6 +4,7 @@
 #   bench_survival:   one arena step, a whole run, runs over threads (examples/survival)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)  # bench_survival reads the survival example's JSON files
 
 if(NOT CMAKE_CONFIGURATION_TYPES AND NOT CMAKE_BUILD_TYPE STREQUAL "Release")
   message(WARNING "embevo benchmarks: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release; the figures will "
@@ -18,3 +19,4 @@ foreach(name components survival)
   # arena_step_evolved reads the golden test's evolved population.
   target_compile_definitions(bench_${name} PRIVATE EMBEVO_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests")
 endforeach()
+target_link_libraries(bench_survival PRIVATE nlohmann_json::nlohmann_json)

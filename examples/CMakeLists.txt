@@ -1,6 +1,8 @@
 # Example programs on the public headers. The survival task (Sections 3-5) lives in survival/; its headers are
 # included as "survival/...".
 find_package(Threads REQUIRED)
+# The survival programs read and write JSON (configs, populations, summaries); the library does not.
+find_package(nlohmann_json 3.11 REQUIRED)
 
 add_executable(rl_demo rl_demo.cpp)
 target_link_libraries(rl_demo PRIVATE embevo::embevo embevo_settings)
@@ -8,5 +10,5 @@ target_link_libraries(rl_demo PRIVATE embevo::embevo embevo_settings)
 foreach(program survival transfer analyze scene bounds learning_curves)
   add_executable(${program} survival/${program}.cpp)
   target_include_directories(${program} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${program} PRIVATE embevo::embevo embevo_settings Threads::Threads)
+  target_link_libraries(${program} PRIVATE embevo::embevo embevo_settings nlohmann_json::nlohmann_json Threads::Threads)
 endforeach()

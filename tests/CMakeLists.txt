@@ -1,4 +1,6 @@
 find_package(Catch2 2.13 REQUIRED)
+# Only the survival example's tests read or write JSON; the library's tests build without it.
+find_package(nlohmann_json 3.11 REQUIRED)
 
 # One Catch2 main for every test executable, compiled once.
 add_library(embevo_catch_main STATIC main.cpp)
@@ -21,6 +23,9 @@ foreach(source IN LISTS EMBEVO_TEST_SOURCES)
   string(REPLACE "/" "_" name "test_${name}")
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE embevo_catch_main)
+  if(source MATCHES "^survival/")
+    target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
 
@@ -43,22 +48,23 @@ target_link_libraries(test_headers_alone PRIVATE embevo::embevo embevo_settings)
 add_test(NAME test_headers_alone COMMAND test_headers_alone)
 
 # The three ways a downstream project consumes embevo: find_package after install, add_subdirectory and
-# FetchContent (from this source tree, nothing downloaded).
+# FetchContent (from this source tree, nothing downloaded). Each consumer is a project with only Eigen: it
+# configures with nlohmann_json hidden from find_package, and fails if embevo's target or headers bring it.
 set(consumer_dir ${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer)
 set(pkg_dir ${CMAKE_CURRENT_BINARY_DIR}/packaging)
 add_test(NAME packaging_install
   COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${pkg_dir}/prefix)
 add_test(NAME packaging_find_package COMMAND ${CMAKE_CTEST_COMMAND}
   --build-and-test ${consumer_dir} ${pkg_dir}/find_package --build-generator ${CMAKE_GENERATOR}
-  --build-options -DEMBEVO_CONSUME=find_package -DCMAKE_PREFIX_PATH=${pkg_dir}/prefix
+  --build-options -DEMBEVO_CONSUME=find_package -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DCMAKE_PREFIX_PATH=${pkg_dir}/prefix
   --test-command consumer)
 add_test(NAME packaging_add_subdirectory COMMAND ${CMAKE_CTEST_COMMAND}
   --build-and-test ${consumer_dir} ${pkg_dir}/add_subdirectory --build-generator ${CMAKE_GENERATOR}
-  --build-options -DEMBEVO_CONSUME=add_subdirectory -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  --build-options -DEMBEVO_CONSUME=add_subdirectory -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
   --test-command consumer)
 add_test(NAME packaging_fetchcontent COMMAND ${CMAKE_CTEST_COMMAND}
   --build-and-test ${consumer_dir} ${pkg_dir}/fetchcontent --build-generator ${CMAKE_GENERATOR}
-  --build-options -DEMBEVO_CONSUME=fetchcontent -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  --build-options -DEMBEVO_CONSUME=fetchcontent -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
   --test-command consumer)
 set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
 set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)

@@ -2,6 +2,10 @@
 // anything is off.
 #include <embevo/embevo.hpp>
 
+#ifdef NLOHMANN_JSON_VERSION_MAJOR
+#error "an embevo header includes nlohmann/json.hpp: the library must need Eigen alone"
+#endif
+
 int main() {
   embevo::TileCoder<2, 3> coder({.tiles = {11, 4}, .specials = 3});
   embevo::SarsaLambda<5, 3> learner(coder.num_features());
