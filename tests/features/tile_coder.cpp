@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -294,4 +295,173 @@ TEST_CASE("invalid configurations are rejected with a message naming the field")
   REQUIRE_THROWS_WITH(PaperCoder({{1 << 20, 1 << 20}, 1, 0, TilingOffsets::uniform}), Contains("INT_MAX"));
   REQUIRE_THROWS_WITH(PaperCoder({{1 << 14, 1 << 14}, 4, 0, TilingOffsets::uniform}), Contains("INT_MAX"));
   REQUIRE_NOTHROW(PaperCoder(foraging_config()));
+}
+
+// --- Raw state boxes ---
+
+TEST_CASE("a raw state box: Mountain Car's position [-1.2, 0.5] and velocity [-0.07, 0.07]") {
+  // 8 x 8 tiles, 3 uniform tilings; T = 9 * 9 = 81 tiles per tiling.
+  TileCoder<2, 3>::Config c;
+  c.tiles = {8, 8};
+  c.lower = {-1.2, -0.07};
+  c.upper = {0.5, 0.07};
+  const TileCoder<2, 3> coder(c);
+  CHECK(coder.num_features() == 3 * 81);
+  // position -0.66875 is 0.53125 / 1.7 of the way: u0 = 2.5 tiles; velocity 0.04375: u1 = 0.11375 / 0.14 * 8 = 6.5.
+  // Tiling k adds k/3: q0 = floor(2.5), floor(2.833), floor(3.167) = 2, 2, 3; q1 = 6, 6, floor(7.167) = 7.
+  // index = k * 81 + q0 + 9 * q1: 0 + 2 + 54 = 56; 81 + 2 + 54 = 137; 162 + 3 + 63 = 228.
+  const auto f = coder.active(State2::continuous({-0.66875, 0.04375}));
+  CHECK(indices(f) == std::array<int, 3>{56, 137, 228});
+  // The box's corners are the unit box's 0 and 1: the same features as a unit-box coder of the same tiles.
+  TileCoder<2, 3>::Config unit_box;
+  unit_box.tiles = {8, 8};
+  const TileCoder<2, 3> unit(unit_box);
+  CHECK(indices(coder.active(State2::continuous({-1.2, -0.07}))) ==
+        indices(unit.active(State2::continuous({0.0, 0.0}))));
+  CHECK(indices(coder.active(State2::continuous({0.5, 0.07}))) == indices(unit.active(State2::continuous({1.0, 1.0}))));
+}
+
+TEST_CASE("outside the box inputs are clamped to it: the edge tiles extend to infinity") {
+  TileCoder<2, 3>::Config c;
+  c.tiles = {8, 8};
+  c.lower = {-1.2, -0.07};
+  c.upper = {0.5, 0.07};
+  const TileCoder<2, 3> coder(c);
+  const auto corner_low = indices(coder.active(State2::continuous({-1.2, -0.07})));
+  const auto corner_high = indices(coder.active(State2::continuous({0.5, 0.07})));
+  CHECK(indices(coder.active(State2::continuous({-5.0, -1e300}))) == corner_low);
+  CHECK(indices(coder.active(State2::continuous({0.5000001, 3.0}))) == corner_high);
+  CHECK(indices(coder.active(State2::continuous({-1.3, 0.07}))) ==
+        indices(coder.active(State2::continuous({-1.2, 0.07}))));
+}
+
+TEST_CASE("a box side must be finite with lower < upper, naming the dimension") {
+  using Catch::Matchers::Contains;
+  const auto with_box = [](double lo, double hi) {
+    TileCoder<2, 3>::Config c;
+    c.tiles = {4, 4};
+    c.lower = {0.0, lo};
+    c.upper = {1.0, hi};
+    return c;
+  };
+  CHECK_THROWS_WITH((TileCoder<2, 3>(with_box(1.0, 1.0))), Contains("lower[1] and upper[1]") && Contains("[1, 1]"));
+  CHECK_THROWS_WITH((TileCoder<2, 3>(with_box(2.0, 1.0))), Contains("lower < upper"));
+  CHECK_THROWS_AS((TileCoder<2, 3>(with_box(0.0, std::numeric_limits<double>::infinity()))), std::invalid_argument);
+  CHECK_THROWS_AS((TileCoder<2, 3>(with_box(std::nan(""), 1.0))), std::invalid_argument);
+  CHECK_THROWS_AS((TileCoder<2, 3>(with_box(-1e308, 1e308))), std::invalid_argument);  // width overflows
+  CHECK_THROWS_AS((TileCoder<2, 3>(with_box(0.0, 5e-324))), std::invalid_argument);    // n / width overflows
+  CHECK_NOTHROW((TileCoder<2, 3>(with_box(-1e300, 1e300))));
+}
+
+// --- Hashing ---
+
+namespace {
+
+TileCoder<2, 3>::Config hashed_config(int memory) {
+  TileCoder<2, 3>::Config c;
+  c.tiles = {20, 20};
+  c.specials = 2;
+  c.hash_features = memory;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("hashing: features in [0, M), specials after them, the same for the same tile on every run") {
+  const TileCoder<2, 3> coder(hashed_config(1000));
+  CHECK(coder.hashed());
+  CHECK(coder.num_features() == 1002);
+  CHECK(coder.first_special_feature() == 1000);
+  CHECK(coder.tiles_per_tiling() == 0);  // no exact layout
+  CHECK(indices(coder.active(State2::special_state(1))) == std::array<int, 3>{1001, 0, 0});
+  Rng rng(5);
+  for (int i = 0; i < 2000; ++i) {
+    const State2 s = State2::continuous({embevo::uniform01(rng), embevo::uniform01(rng)});
+    const auto f = coder.active(s);
+    REQUIRE(f.size() == 3);
+    for (const int index : f) REQUIRE((index >= 0 && index < 1000));
+    REQUIRE(indices(TileCoder<2, 3>(hashed_config(1000)).active(s)) == indices(f));  // another coder, same features
+  }
+  // The hash is a fixed function, the same on every platform: these values were computed apart from the coder (a
+  // few lines of Python of the documented fold h <- mix(h + 0x9E3779B97F4A7C15 + word) with SplitMix64's finalizer
+  // mix, over the words selector, tiling, q_0, q_1 from h = 0, then h mod M).
+  // x = (0.5, 0.3): u = (10, 6), so q = (10, 6) in every tiling (u + k/3 stays below the next integer).
+  CHECK(indices(coder.active(State2::continuous({0.5, 0.3}))) == std::array<int, 3>{612, 780, 533});
+}
+
+TEST_CASE("hashing keeps the exact grid's tiles: two states share a hashed feature where they share a tile") {
+  // With M far above the number of tiles visited, collisions are rare: the shared-tiling counts of the exact and
+  // the hashed coder agree for nearly every pair of nearby states.
+  TileCoder<2, 3>::Config exact_config = hashed_config(0);
+  const TileCoder<2, 3> exact(exact_config);
+  const TileCoder<2, 3> hashed(hashed_config(1 << 24));
+  Rng rng(17);
+  int agree = 0;
+  const int pairs = 5000;
+  for (int i = 0; i < pairs; ++i) {
+    const double x = embevo::uniform01(rng);
+    const double y = embevo::uniform01(rng);
+    const State2 a = State2::continuous({x, y});
+    const State2 b = State2::continuous({std::min(1.0, x + embevo::uniform_real(rng, 0.0, 0.08)), y});
+    agree += shared_tilings(exact.active(a), exact.active(b)) == shared_tilings(hashed.active(a), hashed.active(b));
+  }
+  // 3 x 21 x 21 = 1323 tiles into 2^24 features: a given pair collides with probability ~ 1 / 2^24.
+  CHECK(agree == pairs);
+}
+
+TEST_CASE("hashing collisions: K distinct tiles fill about M (1 - (1 - 1/M)^K) features") {
+  // Every tile of a 40 x 40 grid (K = 40 x 40 + 2 x 41 x 41 = 4962 distinct tiles in the 3 tilings) into M = 4096
+  // features. If the hash were uniform, the number of distinct features would be M (1 - (1 - 1/M)^K) = 2876 with a
+  // standard deviation of about 20 (balls in bins); a hash that wasted features (or ignored the tiling) would fall
+  // far below.
+  TileCoder<2, 3>::Config c;
+  c.tiles = {40, 40};
+  c.hash_features = 4096;
+  const TileCoder<2, 3> coder(c);
+  std::set<int> tiles;  // the distinct tiles visited: the exact coder's features
+  std::set<int> features;
+  TileCoder<2, 3>::Config e = c;
+  e.hash_features = 0;
+  const TileCoder<2, 3> exact(e);
+  for (int i = 0; i <= 400; ++i) {
+    for (int j = 0; j <= 400; ++j) {
+      const State2 s = State2::continuous({i / 400.0, j / 400.0});
+      const auto f = coder.active(s);
+      const auto g = exact.active(s);
+      for (int k = 0; k < 3; ++k) {
+        tiles.insert(g[k]);
+        features.insert(f[k]);
+      }
+    }
+  }
+  const double k_tiles = static_cast<double>(tiles.size());
+  const double expected = 4096.0 * (1.0 - std::pow(1.0 - 1.0 / 4096.0, k_tiles));
+  INFO("tiles " << k_tiles << ", features " << features.size() << ", expected " << expected);
+  CHECK(k_tiles == 4962.0);
+  CHECK(static_cast<double>(features.size()) == Approx(expected).margin(5 * 20.0));
+}
+
+TEST_CASE("hashing makes grids beyond INT_MAX tiles usable: 6 dimensions of 100 tiles in 2^16 features") {
+  using Coder6 = TileCoder<6, 8>;
+  Coder6::Config c;
+  c.tiles = {100, 100, 100, 100, 100, 100};  // 101^6 = 1.06e12 tiles per tiling
+  REQUIRE_THROWS_WITH(Coder6(c), Catch::Contains("INT_MAX") && Catch::Contains("hash_features"));
+  c.hash_features = 1 << 16;
+  const Coder6 coder(c);
+  CHECK(coder.num_features() == 1 << 16);
+  Rng rng(3);
+  std::array<double, 6> x{};
+  for (double& v : x) v = embevo::uniform01(rng);
+  const auto f = coder.active(FeatureState<6>::continuous(x));
+  CHECK(f.size() == 8);
+  std::set<int> distinct(f.begin(), f.end());
+  CHECK(distinct.size() >= 7);  // 8 tilings into 65536 features: at most a rare collision
+  for (const int index : f) CHECK((index >= 0 && index < (1 << 16)));
+  REQUIRE_THROWS_WITH(Coder6([] {
+                        Coder6::Config bad;
+                        bad.tiles = {1, 1, 1, 1, 1, 1};
+                        bad.hash_features = -1;
+                        return bad;
+                      }()),
+                      Catch::Contains("hash_features"));
 }
