@@ -54,7 +54,7 @@ void report_agent_steps(benchmark::State& state, std::int64_t agent_steps) {
 // Times world steps of the paper's configuration (run 0 of seed 1), from `initial` genotypes (empty: random).
 void time_arena_steps(benchmark::State& state, std::span<const embevo::Genotype> initial) {
   const survival::SurvivalConfig config = paper_config(400);
-  const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
+  const embevo::GenotypeLayout layout = survival::paper_genotype_layout(config.genotype);
   survival::SurvivalWorld world(config, layout, survival::world_seed(survival::run_seed(kSeed, 0)));
   embevo::EmbodiedEvolution<survival::SurvivalWorld> evolution(world, layout, config.evolution,
                                                                survival::evolution_seed(survival::run_seed(kSeed, 0)));
@@ -77,7 +77,7 @@ BENCHMARK(arena_step)->Unit(benchmark::kMicrosecond);
 void arena_step_evolved(benchmark::State& state) {
   const survival::PopulationFile evolved = survival::read_population_file(
       std::filesystem::path(EMBEVO_TESTS_DIR) / "survival" / "golden" / "evolved_population.json",
-      embevo::paper_genotype_layout(paper_config(400).genotype).size());
+      survival::paper_genotype_layout(paper_config(400).genotype).size());
   time_arena_steps(state, evolved.genotypes);
 }
 

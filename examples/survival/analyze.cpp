@@ -78,10 +78,10 @@ int main(int argc, char** argv) {
     const std::filesystem::path out(argv[1]);
     survival::SurvivalConfig config;
     survival::merge_config_file(config, (out / "config.json").string());
-    const auto layout = embevo::paper_genotype_layout(config.genotype);
-    const auto& w_seg = layout.segment(embevo::paper_segment::w);
-    const auto& vf_seg = layout.segment(embevo::paper_segment::v_foraging);
-    const auto& vm_seg = layout.segment(embevo::paper_segment::v_mating);
+    const auto layout = survival::paper_genotype_layout(config.genotype);
+    const auto& w_seg = layout.segment(survival::paper_segment::w);
+    const auto& vf_seg = layout.segment(survival::paper_segment::v_foraging);
+    const auto& vm_seg = layout.segment(survival::paper_segment::v_mating);
     const auto populations = load_populations(out / "populations", layout.size());
     const double e_max = config.evolution.max_energy;
     const auto& enc = config.encoder;

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
           return true;
         });
     if (population.empty()) throw survival::ConfigError("--population: expected a population file (see --help)");
-    const auto layout = embevo::paper_genotype_layout(config.genotype);
+    const auto layout = survival::paper_genotype_layout(config.genotype);
     const survival::PopulationFile file = survival::read_population_file(population, layout.size());
     const int robots = config.robots;
     if (file.genotypes.size() % static_cast<std::size_t>(robots) != 0) {

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
                                    }
                                    return true;
                                  });
-    const auto layout = embevo::paper_genotype_layout(config.genotype);
+    const auto layout = survival::paper_genotype_layout(config.genotype);
     const std::uint64_t seed = survival::run_seed(config.run.seed, 0);
     survival::SurvivalWorld world(config, layout, survival::world_seed(seed));
     embevo::EmbodiedEvolution<survival::SurvivalWorld> evolution(world, layout, config.evolution,

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     // scheduler (its own checks, make_agent and begin_lifetime) for each selection scheme.
     for (const auto& job : jobs) {
       if (job.run != 0) continue;
-      const auto layout = embevo::paper_genotype_layout(job.config.genotype);
+      const auto layout = survival::paper_genotype_layout(job.config.genotype);
       survival::SurvivalWorld world(job.config, layout, 0);
       embevo::EmbodiedEvolution<survival::SurvivalWorld> probe(world, layout, job.config.evolution, 0);
     }
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
     written.run.threads = survival::RunConfig{}.threads;
     survival::write_file_atomically(out / "config.json", survival::config_json(written));
 
-    const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
+    const embevo::GenotypeLayout layout = survival::paper_genotype_layout(config.genotype);
     const auto start = std::chrono::steady_clock::now();
     const auto results = survival::run_jobs(jobs, config.run.threads, options.quiet, [&](const survival::RunResult& r) {
       survival::write_populations(out, r, layout);

@@ -96,7 +96,7 @@ TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::
   TransferRun t;
   t.run = run;
   t.seed = survival::run_seed(large.run.seed, run);
-  const auto layout = embevo::paper_genotype_layout(large.genotype);
+  const auto layout = survival::paper_genotype_layout(large.genotype);
 
   // Phase 1: the standard experiment, 4 robots.
   survival::SurvivalConfig c1 = large;

@@ -6,6 +6,7 @@
 #include <embevo/random/xoshiro256.hpp>
 
 // features/: state representation, tile coding (Section 3.3) and RBF potentials (Eq. 9-10)
+#include <embevo/features/config.hpp>
 #include <embevo/features/feature_state.hpp>
 #include <embevo/features/rbf_potential.hpp>
 #include <embevo/features/tile_coder.hpp>
@@ -20,10 +21,13 @@
 
 // evolution/: genotypes, GA operators, reproduction condition, the schedulers (Algorithm 1, Section 3.6)
 #include <embevo/evolution/centralized_selection.hpp>
+#include <embevo/evolution/config.hpp>
 #include <embevo/evolution/embodied_evolution.hpp>
+#include <embevo/evolution/generation_report.hpp>
 #include <embevo/evolution/genetic_operators.hpp>
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/evolution/lifetime_evaluation.hpp>
 #include <embevo/evolution/observer.hpp>
+#include <embevo/evolution/offspring_list.hpp>
 #include <embevo/evolution/reproduction_condition.hpp>
 #include <embevo/evolution/world.hpp>

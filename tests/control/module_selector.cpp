@@ -2,6 +2,8 @@
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
+#include "support/section35_layout.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -60,7 +62,7 @@ TEST_CASE("LinearModuleSelector with one input or one module") {
   CHECK(one_module.outputs(Eigen::Vector3d(1, 1, 1))(0) == 2.0);  // 1 - 2 + 3
 }
 
-TEST_CASE("ThresholdModuleSelector: w x <= 0 -> foraging (0), w x > 0 -> mating (1)") {
+TEST_CASE("ThresholdModuleSelector: w x <= 0 -> module 0 (the paper's foraging), w x > 0 -> module 1 (mating)") {
   // Section 3.4's inputs x = (1, E / E_max, d_battery, d_tail, d_face); w = (0.5, -1, 0.25, 0, 0).
   const std::array<double, 5> w{0.5, -1.0, 0.25, 0.0, 0.0};
   const ThresholdModuleSelector<5> selector(w);
@@ -68,16 +70,14 @@ TEST_CASE("ThresholdModuleSelector: w x <= 0 -> foraging (0), w x > 0 -> mating 
   // 0.5 - 0.5 + 0.25 * 0 = 0 exactly -> foraging (line 7a's "<=").
   const X at_zero = (X() << 1.0, 0.5, 0.0, -1.0, -1.0).finished();
   CHECK(selector.output(at_zero) == 0.0);
-  CHECK(selector.select(at_zero) == embevo::foraging_module);
-  CHECK(embevo::foraging_module == 0);
+  CHECK(selector.select(at_zero) == 0);
   // energy 0.5 - 2^-20: output 2^-20 > 0 -> mating.
   const X slightly_above = (X() << 1.0, 0.5 - 0x1.0p-20, 0.0, -1.0, -1.0).finished();
   CHECK(selector.output(slightly_above) == 0x1.0p-20);
-  CHECK(selector.select(slightly_above) == embevo::mating_module);
-  CHECK(embevo::mating_module == 1);
+  CHECK(selector.select(slightly_above) == 1);
   // energy 0.5 + 2^-20: output -2^-20 -> foraging.
   const X slightly_below = (X() << 1.0, 0.5 + 0x1.0p-20, 0.0, -1.0, -1.0).finished();
-  CHECK(selector.select(slightly_below) == embevo::foraging_module);
+  CHECK(selector.select(slightly_below) == 0);
   // 0.5 - 0.9 + 0.25 * 0.8 = -0.2 -> foraging; 0.5 - 0.1 + 0.25 * 0.8 = 0.6 -> mating.
   CHECK(selector.output((X() << 1.0, 0.9, 0.8, -1.0, -1.0).finished()) == Approx(-0.2));
   CHECK(selector.select((X() << 1.0, 0.9, 0.8, -1.0, -1.0).finished()) == 0);
@@ -93,7 +93,7 @@ TEST_CASE("ThresholdModuleSelector with a non-zero threshold") {
 }
 
 TEST_CASE("selectors read the genotype's w segment in place") {
-  const embevo::GenotypeLayout layout = embevo::paper_genotype_layout();
+  const embevo::GenotypeLayout layout = support::section35_layout();
   embevo::Rng rng(3);
   embevo::Genotype g = layout.random(rng);
   const ThresholdModuleSelector<5> selector(layout.view(g, "w"));

@@ -3,6 +3,8 @@
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
+#include "support/section35_layout.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -306,7 +308,7 @@ TEST_CASE("recombine_elites = true pairs and mutates the elite copies as well") 
 }
 
 TEST_CASE("centralized_selection is reproducible from the seed") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+  const GenotypeLayout layout = support::section35_layout();
   Rng init(11);
   std::vector<Genotype> population;
   std::vector<double> fitness;

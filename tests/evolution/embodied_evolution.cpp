@@ -1,6 +1,7 @@
 #include <embevo/evolution/embodied_evolution.hpp>
 
 #include "support/mock_world.hpp"
+#include "support/section35_layout.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -8,8 +9,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -302,7 +306,7 @@ TEST_CASE("an agent that dies hands control to the next agent at once and is nev
 
 TEST_CASE("paper defaults: an agent without energy gains dies in its 401st step (E < 0, not E <= 0)") {
   mock::World world(4);  // -1 per step, no captures
-  Evo<> evo(world, embevo::paper_genotype_layout(), EmbodiedEvolutionConfig{}, 1);
+  Evo<> evo(world, support::section35_layout(), EmbodiedEvolutionConfig{}, 1);
   // E after 400 steps = 0 (alive); step 401 -> -1 (dead, 1 step into its second time-sharing).
   // A generation: 20 agents x 401 steps = 8020 steps.
   for (int t = 0; t < 8019; ++t) evo.run_step();
@@ -769,4 +773,158 @@ TEST_CASE("set_population replaces the initial genotypes robot-major and restart
   CHECK_THROWS_WITH(evo.set_population(std::vector<Genotype>(1)), Catch::Contains("N_sub x N_va"));
   evo.run_step();
   CHECK_THROWS_WITH(evo.set_population(given), Catch::Contains("before the first step"));
+}
+
+TEST_CASE("set_population rejects a gene outside its segment's bounds, or NaN, naming it, and changes nothing") {
+  mock::World world(2);
+  GenotypeLayout layout;
+  layout.add("w", 2, embevo::GaussianInit{0.0, 0.1}).add("alpha", 1, embevo::UniformInit{0.0, 0.5},
+                                                         embevo::Bounds::both(0.0, 0.5));
+  auto c = small_config();
+  Evo<> evo(world, layout, c, 5);
+  const std::vector<Genotype> before(evo.population().begin(), evo.population().end());
+  std::vector<Genotype> given(6, Genotype{0.0, 0.0, 0.25});
+  given[4][2] = 0.75;  // alpha above 0.5
+  CHECK_THROWS_AS(evo.set_population(given), std::invalid_argument);
+  CHECK_THROWS_WITH(evo.set_population(given), Catch::Contains("genotype 4") && Catch::Contains("gene 2") &&
+                                                   Catch::Contains("'alpha'") && Catch::Contains("0.75") &&
+                                                   Catch::Contains("[0, 0.5]"));
+  given[4][2] = 0.5;   // on the bound: accepted below
+  given[1][0] = std::nan("");
+  CHECK_THROWS_WITH(evo.set_population(given), Catch::Contains("genotype 1") && Catch::Contains("'w'") &&
+                                                   Catch::Contains("nan"));
+  CHECK(std::equal(before.begin(), before.end(), evo.population().begin()));  // nothing replaced
+  given[1][0] = -3.0;  // unbounded
+  CHECK_NOTHROW(evo.set_population(given));
+  CHECK(evo.subpopulation(0)[1] == Genotype{-3.0, 0.0, 0.25});  // population[1]: robot 0's agent 1
+  CHECK(evo.subpopulation(1)[1] == Genotype{0.0, 0.0, 0.5});    // population[4]: robot 1's agent 1
+}
+
+TEST_CASE("the world's reports are checked in every build: no self-mating, no partner beyond the robots, no NaN") {
+  const auto run_with = [](mock::World::Script script) {
+    mock::World world(3);
+    world.script = std::move(script);
+    Evo<embevo::AlwaysReproduce> evo(world, small_layout(), small_config(), 9);
+    evo.run_step();  // step 1: fine
+    const int n = evo.controlling_agent(0);
+    const double energy = evo.energy(0, n);
+    std::string message;
+    try {
+      evo.run_step();  // step 2: the script's bad report
+    } catch (const std::logic_error& e) {
+      message = e.what();
+    }
+    // Nothing of the scheduler changed: the same agent, its energy, no mating counted, O empty.
+    CHECK(evo.controlling_agent(0) == n);
+    CHECK(evo.energy(0, n) == energy);
+    CHECK(evo.offspring(0).empty());
+    CHECK(evo.agent_steps() == 3);
+    return message;
+  };
+  CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+               if (step == 2 && robot == 0) out.mating_partner = 0;
+             }),
+             Catch::Contains("robot 0") && Catch::Contains("mating_partner 0") && Catch::Contains("itself"));
+  CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+               if (step == 2 && robot == 0) out.mating_partner = 3;  // 3 robots: 0..2
+             }),
+             Catch::Contains("mating_partner 3") && Catch::Contains("0..2"));
+  CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+               if (step == 2 && robot == 0) out.mating_partner = -2;
+             }),
+             Catch::Contains("mating_partner -2"));
+  CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+               if (step == 2 && robot == 0) out.energy_delta = std::nan("");
+             }),
+             Catch::Contains("robot 0") && Catch::Contains("NaN energy_delta"));
+  // A NaN reported by a later robot is found before robot 0's (valid) mating with robot 1 is counted.
+  CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+               if (step == 2) mate(robot, 0, 1, out);
+               if (step == 2 && robot == 2) out.energy_delta = std::nan("");
+             }),
+             Catch::Contains("robot 2"));
+  // +-infinity are numbers: +inf caps at E_max, -inf kills.
+  mock::World world(2);
+  world.script = [](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+    if (step == 1) out.energy_delta = robot == 0 ? std::numeric_limits<double>::infinity()
+                                                 : -std::numeric_limits<double>::infinity();
+  };
+  Evo<> evo(world, small_layout(), small_config(), 2);
+  const int n0 = evo.controlling_agent(0);
+  const int n1 = evo.controlling_agent(1);
+  evo.run_step();
+  CHECK(evo.energy(0, n0) == 500.0);  // min(400 + inf, E_max = 500)
+  CHECK_FALSE(evo.alive(1, n1));
+}
+
+TEST_CASE("a mating with an idle robot is an error of the world (centralized selection)") {
+  // Robot 1 dies at once in every lifetime, so it is idle while robot 0 still runs; then robot 0 reports it.
+  mock::World world(2);
+  world.script = [](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+    if (robot == 1) out.energy_delta = -1000.0;
+    if (robot == 0 && step == 5) out.mating_partner = 1;
+  };
+  auto c = small_config();
+  c.selection = SelectionScheme::centralized;
+  Evo<> evo(world, small_layout(), c, 4);
+  for (int t = 0; t < 4; ++t) evo.run_step();  // robot 1's three agents died in steps 1-3
+  REQUIRE(evo.controlling_agent(1) == -1);
+  CHECK_THROWS_WITH(evo.run_step(), Catch::Contains("mating_partner 1") && Catch::Contains("idle robot"));
+}
+
+TEST_CASE("make_agent and begin_lifetime get the agent's id; begin_generation marks each robot's generations") {
+  mock::World world(2);
+  world.script = [](long, int robot, const mock::World::Slot&, StepOutcome& out) {
+    if (robot == 1) out.energy_delta = -200.0;  // robot 1's agents die in their 3rd step: its generations are short
+  };
+  auto c = small_config();
+  c.generations = 2;
+  Evo<> evo(world, small_layout(), c, 6);
+  for (int r = 0; r < 2; ++r) {
+    for (int n = 0; n < 3; ++n) {
+      CHECK(evo.agent(r, n).made_as == embevo::AgentId{r, n});
+      CHECK(evo.agent(r, n).lifetime_id == embevo::AgentId{r, n});
+      CHECK(evo.agent(r, n).id == 3 * r + n);  // made robot-major
+    }
+  }
+  REQUIRE(world.generation_starts.size() == 2);
+  CHECK(world.generation_starts[0].robot == 0);
+  CHECK(world.generation_starts[0].generation == 0);
+  CHECK(world.generation_starts[1].robot == 1);
+  evo.run();
+  // Robot 1's generation lasts 3 agents x 3 steps = 9 steps (asynchronous), robot 0's 30: robot 1 starts its
+  // generations 1, 2, 3 after steps 9, 18, 27, and robot 0 its generation 1 after step 30 (then 2 at 60).
+  std::vector<std::pair<int, long>> robot1;
+  std::vector<std::pair<int, long>> robot0;
+  for (const auto& s : world.generation_starts) (s.robot == 1 ? robot1 : robot0).push_back({s.generation, s.at_step});
+  CHECK(robot0 == std::vector<std::pair<int, long>>{{0, 0}, {1, 30}, {2, 60}});
+  REQUIRE(robot1.size() >= 4);
+  CHECK(robot1[1] == std::pair<int, long>{1, 9});
+  CHECK(robot1[2] == std::pair<int, long>{2, 18});
+  CHECK(robot1[3] == std::pair<int, long>{3, 27});
+  for (int n = 0; n < 3; ++n) CHECK(evo.agent(1, n).lifetime_id == embevo::AgentId{1, n});
+}
+
+TEST_CASE("run() returns the evolved population: final_population(), robot-major, and the counters") {
+  mock::World world(2);
+  world.script = [](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+    if (step % 3 == 0) mate(robot, 0, 1, out);
+  };
+  auto c = small_config();
+  c.generations = 3;
+  Evo<embevo::AlwaysReproduce> evo(world, small_layout(), c, 8);
+  CHECK(evo.final_population().empty());  // not finished
+  const embevo::EvolutionResult result = evo.run();
+  REQUIRE(result.final_population.size() == 6);
+  CHECK(result.num_robots == 2);
+  CHECK(result.num_virtual_agents == 3);
+  CHECK(result.agent_steps == evo.agent_steps());
+  CHECK(result.world_steps == evo.world_steps());
+  REQUIRE(evo.final_population().size() == 6);
+  for (int r = 0; r < 2; ++r) {
+    const auto sub = evo.final_subpopulation(r);
+    REQUIRE(sub.size() == 3);
+    CHECK(std::equal(sub.begin(), sub.end(), result.subpopulation(r).begin()));
+    CHECK(std::equal(sub.begin(), sub.end(), evo.final_population().begin() + 3 * r));
+  }
 }

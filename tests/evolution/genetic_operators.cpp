@@ -2,6 +2,8 @@
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
+#include "support/section35_layout.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -49,7 +51,7 @@ TEST_CASE("one_point_crossover_at swaps the tails from the cut on") {
 }
 
 TEST_CASE("crossover keeps each position's pair of parental genes and is one prefix/suffix swap") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+  const GenotypeLayout layout = support::section35_layout();
   Rng rng(1234);
   for (int trial = 0; trial < 2000; ++trial) {
     const Genotype pa = layout.random(rng);
@@ -176,7 +178,7 @@ TEST_CASE("mutation with p_m = 0 or sigma = 0 changes nothing; p_m = 1 changes e
 }
 
 TEST_CASE("mutation enforces the layout's bounds afterwards") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+  const GenotypeLayout layout = support::section35_layout();
   Rng rng(77);
   int alpha_at_top = 0;
   int tau_above_one = 0;
@@ -202,7 +204,7 @@ TEST_CASE("mutation enforces the layout's bounds afterwards") {
 }
 
 TEST_CASE("make_offspring is crossover then mutation of the first child, then of the second") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+  const GenotypeLayout layout = support::section35_layout();
   const GeneticOperators ops;  // the paper's p_c = 1, p_m = 0.1, sigma = 0.1
   Rng setup(1);
   const Genotype own = layout.random(setup);
@@ -237,7 +239,7 @@ TEST_CASE("make_offspring is crossover then mutation of the first child, then of
 }
 
 TEST_CASE("make_offspring without mutation gives complementary children; without crossover, copies") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+  const GenotypeLayout layout = support::section35_layout();
   Rng rng(31);
   const Genotype own = layout.random(rng);
   const Genotype received = layout.random(rng);

@@ -1,6 +1,8 @@
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
+#include "support/section35_layout.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -50,8 +52,8 @@ Moments moments(const std::vector<Genotype>& genotypes, int first, int count) {
 
 }  // namespace
 
-TEST_CASE("paper layout: 51 genes in the order and offsets of Section 3.5") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+TEST_CASE("segments follow one another: Section 3.5's 51 genes at their offsets") {
+  const GenotypeLayout layout = support::section35_layout();
   CHECK(layout.size() == 51);
   // G1:5 w, G6:20 v^1, G21:47 v^2, G48 alpha, G49 gamma, G50 lambda, G51 tau (1-based) -> 0-based offsets.
   struct Expected {
@@ -74,11 +76,10 @@ TEST_CASE("paper layout: 51 genes in the order and offsets of Section 3.5") {
     CHECK(layout.segments()[k].size == expected[k].size);
     CHECK(layout.segment(expected[k].name).offset == expected[k].offset);
   }
-  CHECK(layout.segment(embevo::paper_segment::tau).offset == 50);
 }
 
-TEST_CASE("paper layout: per-gene bounds") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+TEST_CASE("per-gene bounds are the segments' bounds (Section 3.5's layout)") {
+  const GenotypeLayout layout = support::section35_layout();
   for (int i = 0; i < 47; ++i) {  // w, v^1, v^2 are unbounded
     CHECK(layout.bound_lower(i) == -inf);
     CHECK(layout.bound_upper(i) == inf);
@@ -93,8 +94,8 @@ TEST_CASE("paper layout: per-gene bounds") {
   CHECK(layout.bound_upper(50) == inf);
 }
 
-TEST_CASE("paper layout: clamp enforces alpha, gamma, lambda ranges and tau >= 0 only") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+TEST_CASE("clamp enforces each gene's bounds: alpha, gamma, lambda ranges and tau >= 0 only") {
+  const GenotypeLayout layout = support::section35_layout();
   Genotype low(51, -5.0);
   layout.clamp(low);
   for (int i = 0; i < 47; ++i) CHECK(low[static_cast<std::size_t>(i)] == -5.0);
@@ -119,8 +120,8 @@ TEST_CASE("paper layout: clamp enforces alpha, gamma, lambda ranges and tau >= 0
   CHECK_FALSE(layout.within_bounds(Genotype(50, 0.0)));  // wrong length
 }
 
-TEST_CASE("paper layout: initial distributions (fixed seed, 20000 genotypes)") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+TEST_CASE("random() draws each segment from its init distribution (Section 3.5's, fixed seed, 20000 genotypes)") {
+  const GenotypeLayout layout = support::section35_layout();
   Rng rng(20110101);
   std::vector<Genotype> genotypes;
   const int n = 20000;
@@ -178,7 +179,7 @@ TEST_CASE("paper layout: initial distributions (fixed seed, 20000 genotypes)") {
 }
 
 TEST_CASE("view is a view into the genotype, not a copy") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+  const GenotypeLayout layout = support::section35_layout();
   Rng rng(5);
   Genotype g = layout.random(rng);
   const std::span<const double> v2 = layout.view(g, "v_mating");
@@ -195,7 +196,7 @@ TEST_CASE("view is a view into the genotype, not a copy") {
 }
 
 TEST_CASE("randomize reuses storage and draws the same genes as random") {
-  const GenotypeLayout layout = embevo::paper_genotype_layout();
+  const GenotypeLayout layout = support::section35_layout();
   Rng a(99);
   Rng b(99);
   const Genotype fresh = layout.random(a);
@@ -224,37 +225,6 @@ TEST_CASE("random() clamps a Gaussian init to its segment's bounds") {
   }
   // P(|Z| > 0.5) = 0.6171; binomial SE for 1000 genes = sqrt(0.617 * 0.383 / 1000) = 0.0154; allow 4 SE.
   CHECK(at_bound / 1000.0 == Approx(0.6171).margin(0.062));
-}
-
-TEST_CASE("PaperGenotypeConfig varies sizes and ranges") {
-  embevo::PaperGenotypeConfig config;
-  config.num_selector_weights = 10;  // e.g. a two-output linear selector over five inputs
-  config.alpha_init = UniformInit{0.0, 0.5};
-  config.tau_init = UniformInit{0.1, 2.0};
-  const GenotypeLayout layout = embevo::paper_genotype_layout(config);
-  CHECK(layout.size() == 56);
-  CHECK(layout.segment("v_foraging").offset == 10);
-  CHECK(layout.segment("alpha").offset == 52);
-  CHECK(layout.bound_upper(52) == 0.5);
-  CHECK(layout.bound_lower(55) == 0.1);
-  CHECK(layout.bound_upper(55) == inf);
-}
-
-TEST_CASE("PaperGenotypeConfig: alpha's bounds apart from its init range; w and v initialized apart") {
-  embevo::PaperGenotypeConfig config;
-  CHECK_FALSE(config.alpha_bounds.has_value());  // Section 3.5: "limited to their initial ranges"
-  config.alpha_bounds = embevo::Bounds::both(0.0, 1.0);  // Section 2.3.3's range of a learning rate
-  config.weight_init = embevo::GaussianInit{0.0, 0.0};
-  config.shaping_init = embevo::GaussianInit{1.5, 0.0};
-  const GenotypeLayout layout = embevo::paper_genotype_layout(config);
-  const int alpha = layout.segment("alpha").offset;
-  CHECK(layout.bound_upper(alpha) == 1.0);
-  CHECK(layout.bound_lower(alpha) == 0.0);
-  embevo::Rng rng(4);
-  const auto g = layout.random(rng);
-  CHECK(g[static_cast<std::size_t>(alpha)] <= 1.0 / 3.0);  // still initialized in [0, 1/3)
-  for (int i = 0; i < 5; ++i) CHECK(g[static_cast<std::size_t>(i)] == 0.0);    // w ~ N(0, 0)
-  for (int i = 5; i < 47; ++i) CHECK(g[static_cast<std::size_t>(i)] == 1.5);   // v ~ N(1.5, 0)
 }
 
 TEST_CASE("Bounds helpers") {

@@ -2,12 +2,15 @@
 // one continuous control period per robot, Algorithm 1's energy rules, idle robots, the per-step callback.
 #include <embevo/evolution/lifetime_evaluation.hpp>
 
-#include <support/mock_world.hpp>
+#include "support/mock_world.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <span>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 TEST_CASE("evaluate_lifetime: one continuous period per robot, first_step only at t = 0, begin_lifetime once") {
@@ -75,4 +78,54 @@ TEST_CASE("evaluate_lifetime: an empty genotype leaves its robot idle; bad input
   CHECK_THROWS_AS(embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes),
                                             embevo::LifetimeConfig{5, 600.0, 500.0}),
                   std::invalid_argument);
+}
+
+TEST_CASE("evaluate_lifetime: agent ids {r, 0}, the generation hook once per live robot, E_init after 0 steps") {
+  mock::World world(3);
+  const std::vector<embevo::Genotype> genotypes{{1.0}, {}, {2.0}};
+  const auto records =
+      embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes), embevo::LifetimeConfig{0});
+  REQUIRE(world.generation_starts.size() == 2);  // robots 0 and 2; robot 1 stays idle
+  CHECK(world.generation_starts[0].robot == 0);
+  CHECK(world.generation_starts[1].robot == 2);
+  CHECK(world.generation_starts[1].generation == 0);
+  CHECK(records[0].final_energy == 400.0);  // E_init: no step taken
+  CHECK(records[0].survived);
+  CHECK(records[1].final_energy == 0.0);
+  CHECK(world.steps() == 0);
+}
+
+TEST_CASE("evaluate_lifetime: a NaN energy change or a partner that is not another live robot is the world's error") {
+  const auto fails_with = [](mock::World::Script script) {
+    mock::World world(3);
+    world.script = std::move(script);
+    const std::vector<embevo::Genotype> genotypes{{0.0}, {0.0}, {}};  // robot 2 idle
+    std::string message;
+    try {
+      (void)embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes), embevo::LifetimeConfig{5});
+    } catch (const std::logic_error& e) {
+      message = e.what();
+    }
+    return message;
+  };
+  CHECK_THAT(fails_with([](long step, int robot, const mock::World::Slot&, embevo::StepOutcome& o) {
+               if (step == 2 && robot == 1) o.mating_partner = 1;
+             }),
+             Catch::Contains("robot 1") && Catch::Contains("mating_partner 1"));
+  CHECK_THAT(fails_with([](long, int robot, const mock::World::Slot&, embevo::StepOutcome& o) {
+               if (robot == 0) o.mating_partner = 2;  // idle
+             }),
+             Catch::Contains("mating_partner 2"));
+  CHECK_THAT(fails_with([](long, int robot, const mock::World::Slot&, embevo::StepOutcome& o) {
+               if (robot == 0) o.mating_partner = 3;  // not a robot
+             }),
+             Catch::Contains("mating_partner 3"));
+  CHECK_THAT(fails_with([](long step, int robot, const mock::World::Slot&, embevo::StepOutcome& o) {
+               if (step == 3 && robot == 0) o.energy_delta = std::nan("");
+             }),
+             Catch::Contains("NaN energy_delta"));
+  CHECK(fails_with([](long, int robot, const mock::World::Slot&, embevo::StepOutcome& o) {
+          if (robot == 0) o.mating_partner = 1;
+          if (robot == 1) o.mating_partner = 0;
+        }).empty());  // a valid mating
 }

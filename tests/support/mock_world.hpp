@@ -14,6 +14,8 @@ namespace mock {
 
 struct Agent {
   int id = -1;                          // creation order of make_agent()
+  embevo::AgentId made_as{-1, -1};      // the AgentId given to make_agent()
+  embevo::AgentId lifetime_id{-1, -1};  // the AgentId given at the last begin_lifetime()
   int lifetimes = 0;                    // begin_lifetime() calls
   embevo::Genotype lifetime_genotype;   // the genotype given at the last begin_lifetime()
   long steps = 0;                       // steps this agent controlled a robot
@@ -43,15 +45,22 @@ class World {
 
   [[nodiscard]] int num_robots() const { return robots_; }
 
-  Agent make_agent() {
+  Agent make_agent(embevo::AgentId id) {
     Agent agent;
     agent.id = next_id_++;
+    agent.made_as = id;
     return agent;
   }
 
-  void begin_lifetime(Agent& agent, const embevo::Genotype& genotype) {
+  void begin_lifetime(Agent& agent, const embevo::Genotype& genotype, embevo::AgentId id) {
     ++agent.lifetimes;
     agent.lifetime_genotype = genotype;
+    agent.lifetime_id = id;
+  }
+
+  // The generation hook: every (robot, generation) in call order, with the world step it came at.
+  void begin_generation(int robot, int generation) {
+    generation_starts.push_back({robot, generation, steps_});
   }
 
   void step(std::span<Slot> slots) {
@@ -85,8 +94,15 @@ class World {
     return log[static_cast<std::size_t>((step - 1) * robots_ + r)];
   }
 
+  struct GenerationStart {
+    int robot;
+    int generation;
+    long at_step;  // world steps done when the robot started the generation
+  };
+
   double energy_per_step;
   Script script;
+  std::vector<GenerationStart> generation_starts;
   bool log_genotypes = false;
   std::vector<Entry> log;    // robots_ entries per step, in robot order
   int stale_outcomes = 0;    // outcomes not reset to StepOutcome{} before a step
@@ -99,5 +115,6 @@ class World {
 };
 
 static_assert(embevo::EmbodiedWorld<World>);
+static_assert(embevo::GenerationHookWorld<World>);
 
 }  // namespace mock

@@ -53,7 +53,7 @@ TEST_CASE("a fixed-seed run reproduces the golden generations.csv and final popu
   std::string csv = survival::generations_csv_header();
   for (const auto& r : results) survival::append_generation_rows(csv, r);
   check_or_update("generations.csv", csv);
-  const auto layout = embevo::paper_genotype_layout(config.genotype);
+  const auto layout = survival::paper_genotype_layout(config.genotype);
   for (const auto& r : results) {
     REQUIRE_FALSE(r.populations.empty());
     const auto& last = r.populations.back();
@@ -69,7 +69,7 @@ TEST_CASE("an evolved population continued for two generations reproduces the go
   config.evolution.generations = 2;
   config.run.seed = 2011;
   config.run.save_every = 0;
-  const auto layout = embevo::paper_genotype_layout(config.genotype);
+  const auto layout = survival::paper_genotype_layout(config.genotype);
   const survival::PopulationFile evolved =
       survival::read_population_file(golden_dir / "evolved_population.json", layout.size());
   REQUIRE(evolved.genotypes.size() ==

@@ -11,11 +11,12 @@
 #include "survival/arena/perception.hpp"
 #include "survival/arena/vision.hpp"
 #include "survival/config/config_binder.hpp"
+#include "survival/task/genotype_layout.hpp"
 
-#include <embevo/evolution/embodied_evolution.hpp>
+#include <embevo/evolution/config.hpp>
 #include <embevo/evolution/genotype.hpp>
-#include <embevo/features/tile_coder.hpp>
-#include <embevo/rl/sarsa_lambda.hpp>
+#include <embevo/features/config.hpp>
+#include <embevo/rl/sarsa_lambda.hpp>  // StepDivisor (rl/ has no configuration header yet)
 
 #include <array>
 #include <cstdio>
@@ -92,7 +93,7 @@ struct RunConfig {
 struct SurvivalConfig {
   int robots = 4;  // N_sub (Section 3.5)
   embevo::EmbodiedEvolutionConfig evolution{};
-  embevo::PaperGenotypeConfig genotype{};
+  PaperGenotypeConfig genotype{};
   TaskConfig task{};
   LearningConfig learning{};
   ArenaConfig arena{};

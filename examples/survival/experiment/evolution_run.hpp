@@ -21,6 +21,7 @@
 #include <set>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace survival {
@@ -119,6 +120,7 @@ struct RunResult {
   std::uint64_t seed = 0;
   std::vector<GenerationRow> rows;
   std::vector<SavedPopulation> populations;
+  std::vector<embevo::Genotype> final_population;  // the evolved N_sub x N_va genotypes, robot-major
   std::int64_t agent_steps = 0;
   double wall_seconds = 0.0;
 };
@@ -145,10 +147,10 @@ class RunRecorder {
   RunRecorder(const SurvivalConfig& config, const embevo::GenotypeLayout& layout, RunResult& result,
               RunProgress* progress)
       : config_(&config), result_(&result), progress_(progress),
-        alpha_(layout.segment(embevo::paper_segment::alpha).offset),
-        gamma_(layout.segment(embevo::paper_segment::gamma).offset),
-        lambda_(layout.segment(embevo::paper_segment::lambda).offset),
-        tau_(layout.segment(embevo::paper_segment::tau).offset) {}
+        alpha_(layout.segment(paper_segment::alpha).offset),
+        gamma_(layout.segment(paper_segment::gamma).offset),
+        lambda_(layout.segment(paper_segment::lambda).offset),
+        tau_(layout.segment(paper_segment::tau).offset) {}
 
   void on_agent_record(const embevo::AgentRecord& r) {
     const int generation = r.generation + 1;
@@ -223,15 +225,16 @@ inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgres
   result.run = run;
   result.selection = config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized";
   result.seed = run_seed(config.run.seed, run);
-  const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
+  const embevo::GenotypeLayout layout = paper_genotype_layout(config.genotype);
   SurvivalWorld world(config, layout, world_seed(result.seed));
   RunRecorder recorder(config, layout, result, progress);
   const auto start = std::chrono::steady_clock::now();
   embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
       world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
   if (!initial_population.empty()) evolution.set_population(initial_population);
-  evolution.run();
-  result.agent_steps = evolution.agent_steps();
+  embevo::EvolutionResult evolved = evolution.run();
+  result.final_population = std::move(evolved.final_population);
+  result.agent_steps = evolved.agent_steps;
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

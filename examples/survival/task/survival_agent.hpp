@@ -29,8 +29,9 @@ using ForagingLearner = embevo::SarsaLambda<kForagingActions, kTilings>;
 using MatingLearner = embevo::SarsaLambda<kMatingActions, kTilings>;
 using ModuleSelector = embevo::ThresholdModuleSelector<kSelectorInputs>;
 
-inline constexpr int foraging_module = embevo::foraging_module;  // the paper's module 1
-inline constexpr int mating_module = embevo::mating_module;      // the paper's module 2
+// The selector's two modules (ThresholdModuleSelector: 0 when w x <= 0): the paper's module 1 and module 2.
+inline constexpr int foraging_module = 0;
+inline constexpr int mating_module = 1;
 
 struct SurvivalAgent {
   SurvivalAgent(ForagingLearner foraging_learner, MatingLearner mating_learner, MatingCooldown mating_cooldown)

@@ -16,6 +16,7 @@
 
 #include "survival/arena/arena.hpp"
 #include "survival/config/survival_config.hpp"
+#include "survival/task/genotype_layout.hpp"
 #include "survival/task/survival_agent.hpp"
 
 #include <embevo/evolution/genotype.hpp>
@@ -65,13 +66,13 @@ class SurvivalWorld {
         foraging_potential_(potential_config(config.learning, 1)),
         mating_potential_(potential_config(config.learning, 2)),
         traces_(detail::trace_kind(config.learning.traces)),
-        w_(layout.segment(embevo::paper_segment::w)),
-        v_foraging_(layout.segment(embevo::paper_segment::v_foraging)),
-        v_mating_(layout.segment(embevo::paper_segment::v_mating)),
-        alpha_(layout.segment(embevo::paper_segment::alpha).offset),
-        gamma_(layout.segment(embevo::paper_segment::gamma).offset),
-        lambda_(layout.segment(embevo::paper_segment::lambda).offset),
-        tau_(layout.segment(embevo::paper_segment::tau).offset) {
+        w_(layout.segment(paper_segment::w)),
+        v_foraging_(layout.segment(paper_segment::v_foraging)),
+        v_mating_(layout.segment(paper_segment::v_mating)),
+        alpha_(layout.segment(paper_segment::alpha).offset),
+        gamma_(layout.segment(paper_segment::gamma).offset),
+        lambda_(layout.segment(paper_segment::lambda).offset),
+        tau_(layout.segment(paper_segment::tau).offset) {
     survival::validate(config_.encoder);
     check_segment(w_, kSelectorInputs, "w");
     check_segment(v_foraging_, foraging_potential_.num_parameters(), "v_foraging");
@@ -82,7 +83,8 @@ class SurvivalWorld {
 
   [[nodiscard]] int num_robots() const noexcept { return arena_.num_robots(); }
 
-  [[nodiscard]] Agent make_agent() const {
+  // Every agent starts alike, whichever robot it belongs to.
+  [[nodiscard]] Agent make_agent(embevo::AgentId /*id*/) const {
     Agent agent(ForagingLearner(foraging_coder_.num_features(), traces_),
                 MatingLearner(mating_coder_.num_features(), traces_), MatingCooldown(config_.task.mating_cooldown_steps));
     agent.shaping = config_.learning.shaping;
@@ -92,7 +94,7 @@ class SurvivalWorld {
 
   // A new genotype enters the agent (Algorithm 1 line 3: Theta <- 0): the selector's weights, the potentials'
   // parameters and the metaparameters are views of / values from the genotype (Section 3.5).
-  void begin_lifetime(Agent& agent, const embevo::Genotype& genotype) const {
+  void begin_lifetime(Agent& agent, const embevo::Genotype& genotype, embevo::AgentId /*id*/) const {
     agent.selector.emplace(view(genotype, w_));
     agent.foraging_potential = view(genotype, v_foraging_);
     agent.mating_potential = view(genotype, v_mating_);

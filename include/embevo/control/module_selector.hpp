@@ -1,8 +1,9 @@
 // The top layer of the two-layered control architecture (paper Section 2.2, Figure 3, Algorithm 2 line 7):
 // a linear neural network whose weights are genes selects the learning module m = argmax_j sum_i w_ji x_i.
 // With only two modules the paper uses one output unit and a threshold instead (Section 3.4, lines 7a-7d):
-//   7a if w x <= 0 then   7b m = 1 (foraging)   7c else   7d m = 2 (mating).
-// Modules are numbered from 0 here: the paper's module 1 (foraging) is 0, module 2 (mating) is 1.
+//   7a if w x <= 0 then   7b m = 1   7c else   7d m = 2
+// (the survival task's module 1 is foraging, module 2 mating). Modules are numbered from 0 here: the paper's
+// module 1 is 0, module 2 is 1.
 //
 // Both selectors hold a view of their weights (usually GenotypeLayout::view(genotype, "w")), never a copy:
 // the genotype must outlive the selector and not be resized while it is in use.
@@ -18,10 +19,6 @@
 #include <string>
 
 namespace embevo {
-
-// The paper's two modules (0-based).
-inline constexpr int foraging_module = 0;
-inline constexpr int mating_module = 1;
 
 // m = argmax(w x), w of size N_m x N_x stored row-major: module j's weights are weights[j*N_x, (j+1)*N_x).
 // Ties go to the lowest module index (the first maximal output), so the choice is deterministic.
@@ -76,8 +73,8 @@ class LinearModuleSelector {
   std::span<const double> weights_;
 };
 
-// Section 3.4's single output unit: w x <= threshold -> module 0 (foraging), else module 1 (mating). The
-// paper's threshold is 0.
+// Section 3.4's single output unit: w x <= threshold -> module 0, else module 1 (the paper's modules 1 and 2).
+// The paper's threshold is 0.
 template <int NumInputs>
 class ThresholdModuleSelector {
   static_assert(NumInputs >= 1, "ThresholdModuleSelector needs at least one input");
@@ -107,10 +104,8 @@ class ThresholdModuleSelector {
     return y;
   }
 
-  // Lines 7a-7d.
-  [[nodiscard]] int select(const Input& x) const noexcept {
-    return output(x) <= threshold_ ? foraging_module : mating_module;
-  }
+  // Lines 7a-7d: 0 if w x <= threshold, else 1.
+  [[nodiscard]] int select(const Input& x) const noexcept { return output(x) <= threshold_ ? 0 : 1; }
 
   [[nodiscard]] std::span<const double> weights() const noexcept { return weights_; }
   [[nodiscard]] double threshold() const noexcept { return threshold_; }

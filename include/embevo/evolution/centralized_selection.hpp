@@ -14,6 +14,7 @@
 // elites is round(elite_fraction * N), halves away from zero; ties in fitness are broken at random.
 #pragma once
 
+#include <embevo/evolution/config.hpp>
 #include <embevo/evolution/genetic_operators.hpp>
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/random/distributions.hpp>
@@ -31,31 +32,13 @@
 
 namespace embevo {
 
-struct CentralizedSelectionConfig {
-  double elite_fraction = 0.1;    // share of the new population copied unchanged from the fittest
-  int tournament_size = 2;        // k, individuals drawn without replacement per tournament
-  bool recombine_elites = false;  // false: elites pass unchanged; true: elite copies are paired and mutated too
-};
+// CentralizedSelectionConfig and its validate(config, population_size) are in config.hpp.
 
 // The number of elites of a population of `population_size`: round(elite_fraction * N).
 [[nodiscard]] inline int elite_count(double elite_fraction, int population_size) noexcept {
   assert(elite_fraction >= 0.0 && elite_fraction <= 1.0);
   assert(population_size >= 0);
   return static_cast<int>(std::lround(elite_fraction * population_size));
-}
-
-// Throws std::invalid_argument naming the field for an elite fraction outside [0, 1] or a tournament size
-// outside [1, population_size].
-inline void validate(const CentralizedSelectionConfig& config, int population_size) {
-  if (!(config.elite_fraction >= 0.0 && config.elite_fraction <= 1.0)) {
-    throw std::invalid_argument("CentralizedSelectionConfig.elite_fraction must be in [0, 1] (got " +
-                                detail::format_double(config.elite_fraction) + ")");
-  }
-  if (config.tournament_size < 1 || config.tournament_size > population_size) {
-    throw std::invalid_argument("CentralizedSelectionConfig.tournament_size must be in [1, population size " +
-                                std::to_string(population_size) + "] (got " +
-                                std::to_string(config.tournament_size) + ")");
-  }
 }
 
 // The indices of the `count` fittest individuals, fittest first; ties broken uniformly at random (a random

@@ -12,7 +12,7 @@
 //      lines 13-15   ExistGen(G_rec) & ReprodCond(E_n, E_max) -> O += GenOps(G_n, G_rec)  -> run_step()
 //      lines 16-18   E_n < 0 -> A_n <- false, stop this agent's evaluation                  -> run_step()
 //      lines 19-21   G <- min(N_va, |O|) offspring drawn from O without replacement, the rest random
-//                                                                                            -> embodied_turnover()
+//                                                                   -> OffspringList::turn_over (offspring_list.hpp)
 //  - Section 2.1: asynchronous; every robot turns over its own generation as soon as all its agents have
 //    survived a full lifetime (N_ts x T_ts steps) or died. The mating scheme is asymmetric: each side of a
 //    mating applies ReprodCond() for itself and only ever adds offspring to its own O.
@@ -20,6 +20,8 @@
 //  - Section 3.6: centralized selection: no O; when every agent of every robot has been evaluated, fitness =
 //    number of reproductive matings, embevo::centralized_selection over all N_sub x N_va genotypes, and the new
 //    population is placed into the robots in its (random) order; all robots start the next generation together.
+//  - Section 4.1 / Figure 4: what a run reports, per agent and per generation -> GenerationReport
+//    (generation_report.hpp) and the observer (observer.hpp).
 //
 // Modelling decisions (see docs/embodied_evolution.md):
 //  - Generations are counted from 0. A robot that has completed config.generations generations keeps running
@@ -33,12 +35,18 @@
 //  - A mating is counted for the agent controlling robot r when the world reports a partner robot that is
 //    controlled in the same step; G_rec is the partner's controlling agent's genotype, read before any robot
 //    turns over in that step.
+//  - What the world reports is checked in every build (run_step): a partner that is the robot itself, not a
+//    robot index, or an idle robot, and a NaN energy change, throw std::logic_error before the scheduler's state
+//    changes. Each check is one compare per robot and step.
 #pragma once
 
 #include <embevo/evolution/centralized_selection.hpp>
+#include <embevo/evolution/config.hpp>
+#include <embevo/evolution/generation_report.hpp>
 #include <embevo/evolution/genetic_operators.hpp>
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/evolution/observer.hpp>
+#include <embevo/evolution/offspring_list.hpp>
 #include <embevo/evolution/reproduction_condition.hpp>
 #include <embevo/evolution/world.hpp>
 #include <embevo/random/distributions.hpp>
@@ -49,7 +57,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -58,62 +65,27 @@
 
 namespace embevo {
 
-enum class SelectionScheme {
-  embodied,     // the paper's scheme: offspring list O per robot, asynchronous turnover (Section 2.1)
-  centralized,  // the baseline of Section 3.6: elitism + tournaments over the whole population
-};
-
-struct EmbodiedEvolutionConfig {
-  int num_virtual_agents = 20;    // N_va, virtual agents per robot
-  int num_time_sharings = 3;      // N_ts, time-sharings per agent and generation
-  int time_sharing_steps = 400;   // T_ts, steps per time-sharing
-  double initial_energy = 400.0;  // E_init
-  double max_energy = 500.0;      // E_max
-  int generations = 400;          // the termination condition of Algorithm 1 line 2
-  SelectionScheme selection = SelectionScheme::embodied;
-  GeneticOperatorConfig genetic_operators{};  // GenOps() (also used by the centralized scheme)
-  CentralizedSelectionConfig centralized{};   // used only when selection == centralized
-};
+// SelectionScheme, EmbodiedEvolutionConfig and validate(config, robots, genes) are in config.hpp.
 
 // The seed index of the global random stream (initial genotypes and centralized selection); robot r's stream
 // is derive_seed(seed, r). Far outside any robot index.
 inline constexpr std::uint64_t evolution_global_stream_index = std::uint64_t{1} << 32;
 
-namespace detail {
+// What a finished run leaves (EmbodiedEvolution::run): the evolved population, as pagmo's evolve returns the
+// population, and the run's counters.
+struct EvolutionResult {
+  std::vector<Genotype> final_population;  // final_subpopulation(r) of every robot, robot-major (N_sub x N_va)
+  int num_robots = 0;                      // N_sub
+  int num_virtual_agents = 0;              // N_va
+  std::int64_t agent_steps = 0;            // EmbodiedEvolution::agent_steps()
+  std::int64_t world_steps = 0;            // EmbodiedEvolution::world_steps()
 
-inline void check_config(const EmbodiedEvolutionConfig& c, int num_robots, int genes) {
-  const auto require_positive = [](int value, const char* field) {
-    if (value < 1) {
-      throw std::invalid_argument(std::string("EmbodiedEvolutionConfig.") + field + " must be >= 1 (got " +
-                                  std::to_string(value) + ")");
-    }
-  };
-  require_positive(c.num_virtual_agents, "num_virtual_agents");
-  require_positive(c.num_time_sharings, "num_time_sharings");
-  require_positive(c.time_sharing_steps, "time_sharing_steps");
-  require_positive(c.generations, "generations");
-  if (!(std::isfinite(c.max_energy) && c.max_energy > 0.0)) {
-    throw std::invalid_argument("EmbodiedEvolutionConfig.max_energy must be finite and > 0 (got " +
-                                format_double(c.max_energy) + ")");
+  // Robot r's evolved subpopulation (index = agent index).
+  [[nodiscard]] std::span<const Genotype> subpopulation(int r) const noexcept {
+    const auto n = static_cast<std::size_t>(num_virtual_agents);
+    return {final_population.data() + static_cast<std::size_t>(r) * n, n};
   }
-  if (!(std::isfinite(c.initial_energy) && c.initial_energy >= 0.0 && c.initial_energy <= c.max_energy)) {
-    throw std::invalid_argument("EmbodiedEvolutionConfig.initial_energy must be in [0, max_energy = " +
-                                format_double(c.max_energy) + "] (got " + format_double(c.initial_energy) + ")");
-  }
-  if (c.selection != SelectionScheme::embodied && c.selection != SelectionScheme::centralized) {
-    throw std::invalid_argument("EmbodiedEvolutionConfig.selection must be embodied or centralized");
-  }
-  if (num_robots < 1) {
-    throw std::invalid_argument("EmbodiedEvolution: the world's num_robots() must be >= 1 (got " +
-                                std::to_string(num_robots) + ")");
-  }
-  if (genes < 1) {
-    throw std::invalid_argument("EmbodiedEvolution: the genotype layout must have at least one gene");
-  }
-  if (c.selection == SelectionScheme::centralized) validate(c.centralized, num_robots * c.num_virtual_agents);
-}
-
-}  // namespace detail
+};
 
 template <EmbodiedWorld World, class Reproduction = EnergyProportionalReproduction, class Observer = NullObserver>
   requires ReproductionCondition<Reproduction> && EvolutionObserver<Observer>
@@ -123,26 +95,29 @@ class EmbodiedEvolution {
   using Slot = RobotSlot<Agent>;
 
   // Draws the initial genotypes (Algorithm 1 line 1) from the global stream, allocates N_sub x N_va agents
-  // with world.make_agent() (robot-major: robot 0's agents 0..N_va-1 first) and starts generation 0 in every
-  // robot. The world must outlive the scheduler. Throws std::invalid_argument for an invalid configuration.
+  // with world.make_agent({r, n}) (robot-major: robot 0's agents 0..N_va-1 first) and starts generation 0 in every
+  // robot (world.begin_generation(r, 0) if the world has it, then begin_lifetime for each agent). The world must
+  // outlive the scheduler. Throws InvalidField (a std::invalid_argument, config.hpp) for an invalid configuration:
+  // validate(config, world.num_robots(), layout.size()).
   EmbodiedEvolution(World& world, GenotypeLayout layout, EmbodiedEvolutionConfig config, std::uint64_t seed,
                     Reproduction reproduction = {}, Observer observer = {})
       : world_(&world),
         layout_(std::move(layout)),
-        config_(config),
-        ops_(config.genetic_operators),
+        config_(checked(config, static_cast<int>(world.num_robots()), layout_.size())),
+        ops_(config_.genetic_operators),
         reproduction_(std::move(reproduction)),
-        observer_(std::move(observer)),
+        report_(config_.generations, std::move(observer)),
         num_robots_(static_cast<int>(world.num_robots())),
         global_rng_(derive_seed(seed, evolution_global_stream_index)) {
-    detail::check_config(config_, num_robots_, layout_.size());
     const int n_va = config_.num_virtual_agents;
     const auto total = static_cast<std::size_t>(num_robots_) * static_cast<std::size_t>(n_va);
 
     genotypes_.reserve(total);
     for (std::size_t i = 0; i < total; ++i) genotypes_.push_back(layout_.random(global_rng_));
     agents_.reserve(total);
-    for (std::size_t i = 0; i < total; ++i) agents_.push_back(world_->make_agent());
+    for (int r = 0; r < num_robots_; ++r) {
+      for (int n = 0; n < n_va; ++n) agents_.push_back(world_->make_agent(AgentId{r, n}));
+    }
     energy_.assign(total, config_.initial_energy);
     alive_.assign(total, 1);
     stats_.assign(total, AgentStats{});
@@ -165,6 +140,8 @@ class EmbodiedEvolution {
   // Replaces the initial genotypes (Algorithm 1 line 1) with given ones, robot-major (robot r's agents are
   // population[r * N_va .. (r + 1) * N_va)), and restarts generation 0 in every robot. Only before the first
   // step. Used to continue an evolution elsewhere (Section 5: two subpopulations moved to a smaller arena).
+  // Throws std::logic_error after the first step, and std::invalid_argument (changing nothing) unless there are
+  // N_sub x N_va genotypes, each of the layout's size with every gene inside its bounds (not NaN).
   void set_population(std::span<const Genotype> population) {
     if (agent_steps_ != 0) throw std::logic_error("EmbodiedEvolution::set_population: only before the first step");
     if (population.size() != genotypes_.size()) {
@@ -172,14 +149,8 @@ class EmbodiedEvolution {
                                   std::to_string(genotypes_.size()) + " genotypes (got " +
                                   std::to_string(population.size()) + ")");
     }
-    for (std::size_t i = 0; i < population.size(); ++i) {
-      if (static_cast<int>(population[i].size()) != layout_.size()) {
-        throw std::invalid_argument("EmbodiedEvolution::set_population: genotype " + std::to_string(i) + " has " +
-                                    std::to_string(population[i].size()) + " genes, the layout " +
-                                    std::to_string(layout_.size()));
-      }
-      genotypes_[i] = population[i];
-    }
+    for (std::size_t i = 0; i < population.size(); ++i) check_genotype(population[i], i);
+    for (std::size_t i = 0; i < population.size(); ++i) genotypes_[i] = population[i];
     for (int r = 0; r < num_robots_; ++r) start_generation(r);
   }
 
@@ -190,6 +161,8 @@ class EmbodiedEvolution {
 
   // One step of every robot (Algorithm 1 lines 12-18 in each robot), then the time-sharing bookkeeping
   // (lines 8-11) and, for robots whose agents are all done, the end of the generation (lines 19-21).
+  // Throws std::logic_error, before changing any energy, count or list, if the world reported for a controlled
+  // robot a NaN energy_delta or a mating_partner that is not -1 or the index of another, controlled robot.
   void run_step() {
     const double e_max = config_.max_energy;
 
@@ -214,6 +187,7 @@ class EmbodiedEvolution {
     }
     world_->step(std::span<Slot>(slots_));
     ++world_steps_;
+    for (int r = 0; r < num_robots_; ++r) check_outcome(r);
 
     // UpdateEnergy, reproduction and death. No genotype changes here, so every G_rec read below is the
     // genotype that controlled the partner robot during this step.
@@ -223,8 +197,6 @@ class EmbodiedEvolution {
       RobotState& rs = robot(r);
       const std::size_t i = flat(r, rs.current);
       const StepOutcome& out = slot.outcome;
-      assert(std::isfinite(out.energy_delta));
-      assert(out.mating_partner >= -1 && out.mating_partner < num_robots_ && out.mating_partner != r);
 
       ++agent_steps_;
       AgentStats& st = stats_[i];
@@ -235,14 +207,13 @@ class EmbodiedEvolution {
       double& energy = energy_[i];
       energy = updated_energy(energy, out.energy_delta, e_max);  // Algorithm 2 line 13
 
-      if (out.mating_partner >= 0) {  // ExistGen(G_rec), Algorithm 1 line 13
-        const Genotype* received = slots_[static_cast<std::size_t>(out.mating_partner)].genotype;
-        assert(received != nullptr && "a world reported a mating with an idle robot");
-        if (received != nullptr) {
-          ++st.matings;
-          if (reproduction_(energy, e_max, rs.rng)) {  // ReprodCond(), line 13
-            ++st.reproductive_matings;
-            if (config_.selection == SelectionScheme::embodied) append_offspring(r, genotypes_[i], *received);
+      if (out.mating_partner >= 0) {  // ExistGen(G_rec), Algorithm 1 line 13 (a controlled partner: check_outcome)
+        const Genotype& received = *slots_[static_cast<std::size_t>(out.mating_partner)].genotype;
+        ++st.matings;
+        if (reproduction_(energy, e_max, rs.rng)) {  // ReprodCond(), line 13
+          ++st.reproductive_matings;
+          if (config_.selection == SelectionScheme::embodied) {
+            offspring_[static_cast<std::size_t>(r)].append(genotypes_[i], received, ops_, layout_, rs.rng);
           }
         }
       }
@@ -264,15 +235,16 @@ class EmbodiedEvolution {
   // True when every robot has completed config().generations generations.
   [[nodiscard]] bool finished() const noexcept { return completed_generations_ >= config_.generations; }
 
-  // Runs to termination.
-  void run() {
+  // Runs to termination; returns the evolved population (final_population()) and the counters.
+  EvolutionResult run() {
     while (!finished()) run_step();
+    return result();
   }
 
   // Runs to termination, calling progress(completed_generations, agent_steps) each time every robot has
-  // completed one more generation.
+  // completed one more generation; returns what run() returns.
   template <class Progress>
-  void run(Progress&& progress) {
+  EvolutionResult run(Progress&& progress) {
     int reported = completed_generations_;
     while (!finished()) {
       run_step();
@@ -281,11 +253,14 @@ class EmbodiedEvolution {
         progress(std::min(reported, config_.generations), agent_steps_);
       }
     }
+    return result();
   }
 
+  // N_sub, the world's num_robots().
   [[nodiscard]] int num_robots() const noexcept { return num_robots_; }
   [[nodiscard]] const EmbodiedEvolutionConfig& config() const noexcept { return config_; }
   [[nodiscard]] const GenotypeLayout& layout() const noexcept { return layout_; }
+  // GenOps() with config().genetic_operators.
   [[nodiscard]] const GeneticOperators& genetic_operators() const noexcept { return ops_; }
 
   // Generations robot r has completed (the index of its current generation).
@@ -309,22 +284,29 @@ class EmbodiedEvolution {
     if (robot(r).generation < config_.generations) return {};
     return {final_genotypes_.data() + flat(r, 0), static_cast<std::size_t>(config_.num_virtual_agents)};
   }
+  // Every robot's final_subpopulation, robot-major, once finished(); empty before.
+  [[nodiscard]] std::span<const Genotype> final_population() const noexcept {
+    if (!finished()) return {};
+    return final_genotypes_;
+  }
 
   // Robot r's current list of potential offspring O (always empty under centralized selection).
   [[nodiscard]] std::span<const Genotype> offspring(int r) const noexcept {
-    return {offspring_[static_cast<std::size_t>(r)].data(), robot(r).offspring_count};
+    return offspring_[static_cast<std::size_t>(r)].entries();
   }
 
   // The agent controlling robot r now (its index in the subpopulation), or -1 if the robot is idle.
   [[nodiscard]] int controlling_agent(int r) const noexcept { return robot(r).current; }
+  // Agent n of robot r (as made by the world's make_agent({r, n})), its energy E and its alive flag A.
   [[nodiscard]] const Agent& agent(int r, int n) const noexcept { return agents_[flat(r, n)]; }
   [[nodiscard]] double energy(int r, int n) const noexcept { return energy_[flat(r, n)]; }
   [[nodiscard]] bool alive(int r, int n) const noexcept { return alive_[flat(r, n)] != 0; }
   // The time-sharing round i (Algorithm 1 line 8) of robot r's current or, while idle, last time-sharing.
   [[nodiscard]] int round(int r) const noexcept { return robot(r).round; }
 
-  [[nodiscard]] Observer& observer() noexcept { return observer_; }
-  [[nodiscard]] const Observer& observer() const noexcept { return observer_; }
+  // The observer given to the constructor (it receives the records and summaries).
+  [[nodiscard]] Observer& observer() noexcept { return report_.observer(); }
+  [[nodiscard]] const Observer& observer() const noexcept { return report_.observer(); }
   [[nodiscard]] const Reproduction& reproduction() const noexcept { return reproduction_; }
 
  private:
@@ -345,8 +327,12 @@ class EmbodiedEvolution {
     int steps_left = 0;              // steps left in the current time-sharing
     int current = -1;                // controlling agent, -1 when idle
     bool first_step = false;         // the next step is the first of a time-sharing
-    std::size_t offspring_count = 0; // |O|; offspring_[r][0 .. count) are the live entries
   };
+
+  static const EmbodiedEvolutionConfig& checked(const EmbodiedEvolutionConfig& config, int num_robots, int genes) {
+    validate(config, num_robots, genes);
+    return config;
+  }
 
   [[nodiscard]] std::size_t flat(int r, int n) const noexcept {
     assert(r >= 0 && r < num_robots_ && n >= 0 && n < config_.num_virtual_agents);
@@ -356,17 +342,65 @@ class EmbodiedEvolution {
   [[nodiscard]] RobotState& robot(int r) noexcept { return robots_[static_cast<std::size_t>(r)]; }
   [[nodiscard]] const RobotState& robot(int r) const noexcept { return robots_[static_cast<std::size_t>(r)]; }
 
+  // What the world reported for a controlled robot r: a finite or infinite energy change (NaN would make the
+  // agent immortal, as NaN < 0 is false), no partner or another robot that was controlled in this step.
+  void check_outcome(int r) const {
+    const Slot& slot = slots_[static_cast<std::size_t>(r)];
+    if (slot.agent == nullptr) return;
+    const StepOutcome& out = slot.outcome;
+    const int p = out.mating_partner;
+    if (std::isnan(out.energy_delta) || (p != -1 && !controlled_partner(r, p))) [[unlikely]] {
+      throw_bad_outcome(r, out);
+    }
+  }
+
+  [[nodiscard]] bool controlled_partner(int r, int p) const noexcept {
+    return p >= 0 && p < num_robots_ && p != r && slots_[static_cast<std::size_t>(p)].agent != nullptr;
+  }
+
+  [[noreturn]] void throw_bad_outcome(int r, const StepOutcome& out) const {
+    const std::string where = "EmbodiedEvolution: the world's step reported for robot " + std::to_string(r) + " ";
+    if (std::isnan(out.energy_delta)) throw std::logic_error(where + "a NaN energy_delta");
+    const int p = out.mating_partner;
+    std::string why = p == r                          ? "itself"
+                      : (p < 0 || p >= num_robots_) ? "not a robot index (expected -1 or 0.." +
+                                                          std::to_string(num_robots_ - 1) + ")"
+                                                    : "an idle robot";
+    throw std::logic_error(where + "mating_partner " + std::to_string(p) + ": " + why);
+  }
+
+  // Genotype i of set_population: the layout's size, every gene within its segment's bounds.
+  void check_genotype(const Genotype& g, std::size_t i) const {
+    const std::string where = "EmbodiedEvolution::set_population: genotype " + std::to_string(i);
+    if (static_cast<int>(g.size()) != layout_.size()) {
+      throw std::invalid_argument(where + " has " + std::to_string(g.size()) + " genes, the layout " +
+                                  std::to_string(layout_.size()));
+    }
+    if (layout_.within_bounds(g)) return;
+    for (const Segment& s : layout_.segments()) {
+      for (int k = s.offset; k < s.offset + s.size; ++k) {
+        const double x = g[static_cast<std::size_t>(k)];
+        if (s.bounds.contains(x)) continue;
+        throw std::invalid_argument(where + " gene " + std::to_string(k) + " (segment '" + s.name + "') is " +
+                                    detail::format_double(x) + ", outside its bounds [" +
+                                    detail::format_double(s.bounds.lower) + ", " +
+                                    detail::format_double(s.bounds.upper) + "]");
+      }
+    }
+  }
+
   // Algorithm 1 lines 3-7, then the first time-sharing.
   void start_generation(int r) {
     RobotState& rs = robot(r);
+    detail::begin_generation(*world_, r, rs.generation);
     for (int n = 0; n < config_.num_virtual_agents; ++n) {
       const std::size_t i = flat(r, n);
-      world_->begin_lifetime(agents_[i], genotypes_[i]);  // Theta <- 0
+      world_->begin_lifetime(agents_[i], genotypes_[i], AgentId{r, n});  // Theta <- 0
       alive_[i] = 1;
       energy_[i] = config_.initial_energy;
       stats_[i] = AgentStats{};
     }
-    rs.offspring_count = 0;  // O <- []
+    offspring_[static_cast<std::size_t>(r)].clear();  // O <- []
     rs.round = 0;
     rs.order_size = 0;
     rs.position = 0;
@@ -409,41 +443,16 @@ class EmbodiedEvolution {
     rs.first_step = false;
     report_generation(r);
     if (config_.selection == SelectionScheme::embodied) {
-      embodied_turnover(r);
+      // Lines 19-21 (offspring_list.hpp).
+      const std::span<Genotype> subpopulation(genotypes_.data() + flat(r, 0),
+                                              static_cast<std::size_t>(config_.num_virtual_agents));
+      offspring_[static_cast<std::size_t>(r)].turn_over(subpopulation, layout_, rs.rng);
       ++rs.generation;
       if (rs.generation == config_.generations) save_final_subpopulation(r);
       update_completed_generations();
       start_generation(r);
     }
     // Centralized: the robot waits, idle, until every robot is done (run_step calls centralized_turnover).
-  }
-
-  // Lines 14-15: AppChild(GenOps(G_n, G_rec)). The list's storage is kept across generations, so once it has
-  // grown to a generation's number of offspring no more allocation happens.
-  void append_offspring(int r, const Genotype& own, const Genotype& received) {
-    std::vector<Genotype>& list = offspring_[static_cast<std::size_t>(r)];
-    RobotState& rs = robot(r);
-    while (list.size() < rs.offspring_count + 2) list.emplace_back();
-    ops_.make_offspring(own, received, layout_, list[rs.offspring_count], list[rs.offspring_count + 1], rs.rng);
-    rs.offspring_count += 2;
-  }
-
-  // Lines 19-21: a partial Fisher-Yates shuffle draws min(N_va, |O|) distinct entries of O; each pick is
-  // swapped into the subpopulation (the replaced genotype's storage goes back to the list for reuse); the
-  // remaining agents get random genotypes.
-  void embodied_turnover(int r) {
-    RobotState& rs = robot(r);
-    std::vector<Genotype>& list = offspring_[static_cast<std::size_t>(r)];
-    const std::size_t n_va = static_cast<std::size_t>(config_.num_virtual_agents);
-    const std::size_t count = rs.offspring_count;
-    const std::size_t picks = std::min(n_va, count);
-    for (std::size_t k = 0; k < picks; ++k) {
-      const std::size_t j = k + static_cast<std::size_t>(uniform_below(rs.rng, count - k));
-      std::swap(list[k], list[j]);
-      std::swap(genotypes_[flat(r, static_cast<int>(k))], list[k]);
-    }
-    for (std::size_t k = picks; k < n_va; ++k) layout_.randomize(genotypes_[flat(r, static_cast<int>(k))], rs.rng);
-    rs.offspring_count = 0;
   }
 
   // Section 3.6, once every robot is done: fitness = reproductive matings, selection over the whole
@@ -467,32 +476,16 @@ class EmbodiedEvolution {
     return std::all_of(robots_.begin(), robots_.end(), [](const RobotState& rs) { return rs.current < 0; });
   }
 
-  // One AgentRecord per agent of robot r's ending generation, and its share of the generation's summary.
+  // One AgentRecord per agent of robot r's ending generation (generation_report.hpp drops a finished robot's
+  // extra generations).
   void report_generation(int r) {
     const int g = robot(r).generation;
-    if (g >= config_.generations) return;  // a finished robot's extra generations are not reported
-    while (first_pending_generation_ + static_cast<int>(pending_.size()) <= g) {
-      GenerationSummary summary;
-      summary.generation = first_pending_generation_ + static_cast<int>(pending_.size());
-      pending_.push_back(summary);
-    }
-    GenerationSummary& summary = pending_[static_cast<std::size_t>(g - first_pending_generation_)];
+    if (g >= config_.generations) return;
     for (int n = 0; n < config_.num_virtual_agents; ++n) {
       const std::size_t i = flat(r, n);
       const AgentStats& st = stats_[i];
-      const AgentRecord record{r,
-                               n,
-                               g,
-                               st.matings,
-                               st.reproductive_matings,
-                               st.task_events,
-                               st.steps_lived,
-                               alive_[i] != 0,
-                               energy_[i],
-                               st.reward_sum,
-                               genotypes_[i]};
-      summary.add(record);
-      observer_.on_agent_record(record);
+      report_.record(AgentRecord{r, n, g, st.matings, st.reproductive_matings, st.task_events, st.steps_lived,
+                                 alive_[i] != 0, energy_[i], st.reward_sum, genotypes_[i]});
     }
   }
 
@@ -501,16 +494,15 @@ class EmbodiedEvolution {
     int completed = robot(0).generation;
     for (const RobotState& rs : robots_) completed = std::min(completed, rs.generation);
     completed_generations_ = completed;
-    while (!pending_.empty() && first_pending_generation_ < completed) {
-      pending_.front().agent_steps = agent_steps_;
-      observer_.on_generation_complete(pending_.front());
-      pending_.pop_front();
-      ++first_pending_generation_;
-    }
+    report_.complete(completed, agent_steps_);
   }
 
   void save_final_subpopulation(int r) {
     for (int n = 0; n < config_.num_virtual_agents; ++n) final_genotypes_[flat(r, n)] = genotypes_[flat(r, n)];
+  }
+
+  [[nodiscard]] EvolutionResult result() const {
+    return EvolutionResult{final_genotypes_, num_robots_, config_.num_virtual_agents, agent_steps_, world_steps_};
   }
 
   World* world_;
@@ -518,7 +510,7 @@ class EmbodiedEvolution {
   EmbodiedEvolutionConfig config_;
   GeneticOperators ops_;
   Reproduction reproduction_;
-  Observer observer_;
+  GenerationReport<Observer> report_;  // the observer and the pending generation summaries
   int num_robots_;
   Rng global_rng_;  // initial genotypes and centralized selection
 
@@ -534,11 +526,9 @@ class EmbodiedEvolution {
 
   // Per robot.
   std::vector<RobotState> robots_;
-  std::vector<std::vector<Genotype>> offspring_;  // O (storage reused; RobotState::offspring_count live)
+  std::vector<OffspringList> offspring_;  // O (embodied selection)
   std::vector<Slot> slots_;
 
-  std::deque<GenerationSummary> pending_;  // generations not yet completed by every robot
-  int first_pending_generation_ = 0;
   int completed_generations_ = 0;
   std::int64_t agent_steps_ = 0;
   std::int64_t world_steps_ = 0;

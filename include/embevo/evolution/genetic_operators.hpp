@@ -6,24 +6,18 @@
 // the centralized selection of Section 3.6.
 #pragma once
 
+#include <embevo/evolution/config.hpp>
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/random/distributions.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cassert>
-#include <cmath>
 #include <cstddef>
-#include <stdexcept>
-#include <string>
 
 namespace embevo {
 
-struct GeneticOperatorConfig {
-  double crossover_probability = 1.0;  // p_c
-  double mutation_probability = 0.1;   // p_m, per gene
-  double mutation_stddev = 0.1;        // sigma of the added N(0, sigma^2)
-};
+// GeneticOperatorConfig (p_c, p_m, sigma) is in config.hpp.
 
 // Swaps the tails a[cut..n) and b[cut..n). cut = 0 or cut = n changes nothing.
 inline void one_point_crossover_at(Genotype& a, Genotype& b, int cut) noexcept {
@@ -62,16 +56,9 @@ void gaussian_mutation(Genotype& g, const GenotypeLayout& layout, double probabi
 
 class GeneticOperators {
  public:
-  // Throws std::invalid_argument naming the field if a probability is outside [0, 1] or the stddev is
-  // negative or not finite.
-  explicit GeneticOperators(GeneticOperatorConfig config = {}) : config_(config) {
-    check_probability(config_.crossover_probability, "crossover_probability");
-    check_probability(config_.mutation_probability, "mutation_probability");
-    if (!std::isfinite(config_.mutation_stddev) || config_.mutation_stddev < 0.0) {
-      throw std::invalid_argument("GeneticOperatorConfig.mutation_stddev must be finite and >= 0 (got " +
-                                  detail::format_double(config_.mutation_stddev) + ")");
-    }
-  }
+  // Throws InvalidField (a std::invalid_argument naming the field) if a probability is outside [0, 1] or the
+  // stddev is negative or not finite: validate(GeneticOperatorConfig).
+  explicit GeneticOperators(GeneticOperatorConfig config = {}) : config_(config) { validate(config_); }
 
   [[nodiscard]] const GeneticOperatorConfig& config() const noexcept { return config_; }
 
@@ -111,13 +98,6 @@ class GeneticOperators {
   }
 
  private:
-  static void check_probability(double p, const char* field) {
-    if (!(p >= 0.0 && p <= 1.0)) {
-      throw std::invalid_argument(std::string("GeneticOperatorConfig.") + field + " must be in [0, 1] (got " +
-                                  detail::format_double(p) + ")");
-    }
-  }
-
   GeneticOperatorConfig config_;
 };
 

@@ -9,9 +9,11 @@
 // idle from the next step on); Algorithm 2 line 13 (UpdateEnergy, capped at E_max, Section 3.4).
 #pragma once
 
+#include <embevo/evolution/config.hpp>
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/evolution/world.hpp>
 
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <stdexcept>
@@ -20,11 +22,7 @@
 
 namespace embevo {
 
-struct LifetimeConfig {
-  int steps = 1200;              // N_ts x T_ts of the paper (Section 3.5)
-  double initial_energy = 400.0;  // E_init (Section 3.4)
-  double max_energy = 500.0;      // E_max (Section 3.4)
-};
+// LifetimeConfig (steps, E_init, E_max) and its validate() are in config.hpp.
 
 // What one robot's agent did in the lifetime.
 struct LifetimeRecord {
@@ -32,8 +30,8 @@ struct LifetimeRecord {
   int task_events = 0;       // sum of the world's task_events (battery captures)
   int matings = 0;           // successful matings (the world reported a partner)
   double reward_sum = 0.0;   // sum of the world's rewards
-  double final_energy = 0.0;
-  bool survived = true;
+  double final_energy = 0.0;  // E at the end (E_init after 0 steps; 0 for an idle robot)
+  bool survived = true;       // never had E < 0 (false for an idle robot)
 };
 
 // Ignores every step.
@@ -42,11 +40,13 @@ struct IgnoreSteps {
   void operator()(int /*step*/, const Slots& /*slots*/) const noexcept {}
 };
 
-// Runs one lifetime: robot r under an agent made by world.make_agent() with genotypes[r] (an empty genotype
-// leaves robot r idle all along). `on_step(t, slots)` is called after every step t = 0 .. steps-1 with the
-// robots' slots (std::span<const RobotSlot<Agent>>), whose outcomes hold what the world reported. The genotypes
-// must stay valid during the call. Throws std::invalid_argument for a config or a genotype count that does not
-// fit the world.
+// Runs one lifetime: robot r under the agent world.make_agent({r, 0}) with genotypes[r] (world.begin_generation(r, 0)
+// if the world has it, then begin_lifetime(agent, genotypes[r], {r, 0})); an empty genotype leaves robot r idle all
+// along. `on_step(t, slots)` is called after every step t = 0 .. steps-1 with the robots' slots
+// (std::span<const RobotSlot<Agent>>), whose outcomes hold what the world reported. The genotypes must stay valid
+// during the call. Throws std::invalid_argument for a genotype count other than world.num_robots(), InvalidField for
+// an invalid config (validate(LifetimeConfig)), and std::logic_error if the world reports for a live robot a NaN
+// energy change or a mating partner that is not another live robot (as EmbodiedEvolution::run_step).
 template <EmbodiedWorld World, class OnStep = IgnoreSteps>
 std::vector<LifetimeRecord> evaluate_lifetime(World& world, std::span<const Genotype> genotypes,
                                               const LifetimeConfig& config, OnStep&& on_step = {}) {
@@ -56,22 +56,29 @@ std::vector<LifetimeRecord> evaluate_lifetime(World& world, std::span<const Geno
     throw std::invalid_argument("evaluate_lifetime: expected one genotype per robot (" + std::to_string(n) +
                                 "), got " + std::to_string(genotypes.size()));
   }
-  if (config.steps < 0 || !(config.max_energy > 0.0) || !(config.initial_energy >= 0.0) ||
-      !(config.initial_energy <= config.max_energy)) {
-    throw std::invalid_argument("evaluate_lifetime: expected steps >= 0 and 0 <= initial_energy <= max_energy > 0");
-  }
+  validate(config);
   std::vector<Agent> agents;
   agents.reserve(n);
   for (std::size_t r = 0; r < n; ++r) {
-    agents.push_back(world.make_agent());
-    if (!genotypes[r].empty()) world.begin_lifetime(agents.back(), genotypes[r]);
+    const AgentId id{static_cast<int>(r), 0};
+    agents.push_back(world.make_agent(id));
+    if (genotypes[r].empty()) continue;
+    detail::begin_generation(world, id.robot, 0);
+    world.begin_lifetime(agents.back(), genotypes[r], id);
   }
   std::vector<RobotSlot<Agent>> slots(n);
   std::vector<double> energy(n, config.initial_energy);
   std::vector<LifetimeRecord> records(n);
   std::vector<char> alive(n);
-  for (std::size_t r = 0; r < n; ++r) alive[r] = genotypes[r].empty() ? 0 : 1;
-  for (std::size_t r = 0; r < n; ++r) records[r].survived = alive[r] != 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    alive[r] = genotypes[r].empty() ? 0 : 1;
+    records[r].survived = alive[r] != 0;
+    records[r].final_energy = alive[r] != 0 ? config.initial_energy : 0.0;
+  }
+  const auto live_partner = [&](std::size_t r, int p) {
+    return p >= 0 && static_cast<std::size_t>(p) < n && static_cast<std::size_t>(p) != r &&
+           alive[static_cast<std::size_t>(p)] != 0;
+  };
   for (int t = 0; t < config.steps; ++t) {
     for (std::size_t r = 0; r < n; ++r) {
       RobotSlot<Agent>& s = slots[r];
@@ -84,6 +91,17 @@ std::vector<LifetimeRecord> evaluate_lifetime(World& world, std::span<const Geno
       s.first_step = t == 0;
     }
     world.step(std::span<RobotSlot<Agent>>(slots));
+    for (std::size_t r = 0; r < n; ++r) {  // what the world reported, checked before anything is counted
+      if (alive[r] == 0) continue;
+      const StepOutcome& o = slots[r].outcome;
+      const bool bad_partner = o.mating_partner != -1 && !live_partner(r, o.mating_partner);
+      if (std::isnan(o.energy_delta) || bad_partner) [[unlikely]] {
+        throw std::logic_error("evaluate_lifetime: the world's step reported for robot " + std::to_string(r) +
+                               (bad_partner ? " mating_partner " + std::to_string(o.mating_partner) +
+                                                  ", not another live robot"
+                                            : std::string(" a NaN energy_delta")));
+      }
+    }
     for (std::size_t r = 0; r < n; ++r) {
       if (alive[r] == 0) continue;
       const StepOutcome& o = slots[r].outcome;

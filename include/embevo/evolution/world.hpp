@@ -18,12 +18,21 @@
 namespace embevo {
 
 // What the world reports for one robot after one step. The scheduler resets it to StepOutcome{} before every
-// step, so a world writes only what happened.
+// step, so a world writes only what happened. The scheduler checks it (embodied_evolution.hpp, run_step): a NaN
+// energy_delta, or a mating_partner that is not another robot's index, is an error of the world.
 struct StepOutcome {
-  double energy_delta = 0.0;  // change of the controlling agent's energy (survival task: -1 per step, +100 per capture)
+  double energy_delta = 0.0;  // dE of UpdateEnergy (Algorithm 2 line 13): the controlling agent's energy change
   double reward = 0.0;        // global reward the agent received (statistics only; the world's learners used it)
-  int mating_partner = -1;    // robot index of a successful mating partner this step (genotype exchange), or -1
-  int task_events = 0;        // task events to count (battery captures)
+  int mating_partner = -1;    // index of another robot with which a mating (genotype exchange) succeeded, or -1
+  int task_events = 0;        // task events to count (e.g. the survival task's battery captures)
+};
+
+// Which virtual agent: agent `index` (0 .. N_va-1) of robot `robot`'s subpopulation (0 .. N_sub-1).
+struct AgentId {
+  int robot = 0;
+  int index = 0;
+
+  friend constexpr bool operator==(const AgentId&, const AgentId&) = default;
 };
 
 // One robot as the world sees it during one step.
@@ -39,7 +48,8 @@ struct RobotSlot {
   StepOutcome outcome;                 // written by the world
 };
 
-// UpdateEnergy (Algorithm 2 line 13) with the cap of Section 3.4: E <- min(E + dE, E_max).
+// UpdateEnergy (Algorithm 2 line 13) with the cap of Section 3.4: E <- min(E + dE, E_max). A NaN dE gives NaN
+// (the scheduler rejects it before).
 [[nodiscard]] constexpr double updated_energy(double energy, double delta, double max_energy) noexcept {
   const double e = energy + delta;
   return max_energy < e ? max_energy : e;  // std::min(e, max_energy)
@@ -49,21 +59,41 @@ struct RobotSlot {
 [[nodiscard]] constexpr bool energy_depleted(double energy) noexcept { return energy < 0.0; }
 
 // A world that N_sub robots act in, each under the virtual agent the scheduler assigns to it.
-//  - Agent: the per-virtual-agent controller state (learners, selector, cooldowns...). The scheduler allocates
-//    N_sub x N_va of them once, with make_agent(), and keeps them for the whole run.
-//  - begin_lifetime(a, g): a new generation starts for agent a with genotype g: the learners' Theta <- 0
-//    (Algorithm 1 line 3) and any task state of the agent reset. g stays valid and unchanged for the lifetime.
+//  - Agent: the per-virtual-agent controller state (learners, selector, cooldowns...), move-constructible (the
+//    scheduler keeps them in a std::vector). The scheduler allocates N_sub x N_va of them once, with
+//    make_agent(id) for every AgentId in robot-major order, and keeps them for the whole run.
+//  - begin_lifetime(a, g, id): a new generation starts for agent a (= agent id) with genotype g: the learners'
+//    Theta <- 0 (Algorithm 1 line 3) and any task state of the agent reset. g stays valid and unchanged for the
+//    lifetime.
 //  - step(slots): advances ALL robots together by one step (robots act simultaneously), robot r under
-//    slots[r].agent, and writes slots[r].outcome. A robot may only report a mating partner that is controlled
-//    by an agent in the same step (slots[partner].agent != nullptr).
+//    slots[r].agent, and writes slots[r].outcome. A robot may only report as mating partner another robot that
+//    is controlled by an agent in the same step (slots[partner].agent != nullptr).
+//  - Optionally, begin_generation(robot, generation) (GenerationHookWorld): robot `robot` starts generation
+//    `generation` (from 0), called before the begin_lifetime of its agents. Under embodied selection robots
+//    start their generations asynchronously, under centralized selection all together (in robot order).
 template <class W>
-concept EmbodiedWorld = requires(W& w, const W& cw, typename W::Agent& a, const Genotype& g,
-                                 std::span<RobotSlot<typename W::Agent>> slots) {
-  typename W::Agent;
-  { cw.num_robots() } -> std::convertible_to<int>;
-  { w.make_agent() } -> std::same_as<typename W::Agent>;
-  w.begin_lifetime(a, g);
-  w.step(slots);
-};
+concept EmbodiedWorld =
+    requires { typename W::Agent; } && std::move_constructible<typename W::Agent> &&
+    requires(W& w, const W& cw, typename W::Agent& a, const Genotype& g, AgentId id,
+             std::span<RobotSlot<typename W::Agent>> slots) {
+      { cw.num_robots() } -> std::convertible_to<int>;
+      { w.make_agent(id) } -> std::same_as<typename W::Agent>;
+      w.begin_lifetime(a, g, id);
+      w.step(slots);
+    };
+
+// A world with the optional generation-boundary hook begin_generation(robot, generation).
+template <class W>
+concept GenerationHookWorld = requires(W& w, int robot, int generation) { w.begin_generation(robot, generation); };
+
+namespace detail {
+
+// The hook, if the world has one.
+template <class W>
+void begin_generation(W& world, int robot, int generation) {
+  if constexpr (GenerationHookWorld<W>) world.begin_generation(robot, generation);
+}
+
+}  // namespace detail
 
 }  // namespace embevo

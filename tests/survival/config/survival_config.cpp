@@ -126,11 +126,11 @@ TEST_CASE("SurvivalConfig: every default is the paper's value (Sections 3.1-3.6)
   CHECK(c.genotype.lambda_init.hi == 1.0);
   CHECK(c.genotype.tau_init.lo == 0.0);
   CHECK(c.genotype.tau_init.hi == 1.0);
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   CHECK(layout.size() == 51);
-  CHECK(layout.segment(embevo::paper_segment::tau).bounds.lower == 0.0);
-  CHECK(layout.segment(embevo::paper_segment::tau).bounds.upper == std::numeric_limits<double>::infinity());
-  CHECK(layout.segment(embevo::paper_segment::alpha).bounds.upper == 1.0 / 3.0);
+  CHECK(layout.segment(survival::paper_segment::tau).bounds.lower == 0.0);
+  CHECK(layout.segment(survival::paper_segment::tau).bounds.upper == std::numeric_limits<double>::infinity());
+  CHECK(layout.segment(survival::paper_segment::alpha).bounds.upper == 1.0 / 3.0);
   // Section 3.3: rewards, the 50-step cooldown and the two action sets (mm/s, left and right wheel).
   CHECK(c.task.battery_reward == 1.0);
   CHECK(c.task.mating_reward == 1.0);

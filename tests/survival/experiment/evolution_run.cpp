@@ -174,7 +174,7 @@ TEST_CASE("run_evolution: one row per generation, values in range, the right pop
     CHECK(r.populations[0].generation == 1);
     CHECK(r.populations[1].generation == 3);
     CHECK(r.populations[2].generation == 4);
-    const auto layout = embevo::paper_genotype_layout(c.genotype);
+    const auto layout = survival::paper_genotype_layout(c.genotype);
     for (const SavedPopulation& p : r.populations) {
       REQUIRE(p.agents.size() == static_cast<std::size_t>(4 * kAgentsPerRobot));
       REQUIRE(p.genotypes.size() == p.agents.size());

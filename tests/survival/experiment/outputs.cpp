@@ -174,7 +174,7 @@ TEST_CASE("population files: the name, and the JSON parses back with the genotyp
   r.run = 12;
   CHECK(population_file_name(r, 400) == "centralized_run012_gen0400.json");
 
-  const auto layout = embevo::paper_genotype_layout();
+  const auto layout = survival::paper_genotype_layout();
   r.selection = "embodied";
   r.run = 1;
   SavedPopulation p;
@@ -228,7 +228,7 @@ TEST_CASE("write_populations: one file per saved generation under populations/",
   c.evolution.time_sharing_steps = 30;
   c.evolution.generations = 2;
   const RunResult r = run_evolution(c, 0);
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   write_populations(dir.path, r, layout);
   CHECK(names_in(dir.path / "populations") ==
         std::vector<std::string>{"embodied_run000_gen0001.json", "embodied_run000_gen0002.json"});

@@ -55,12 +55,12 @@ SurvivalConfig still_config(int robots) {
 embevo::Genotype make_genotype(const embevo::GenotypeLayout& layout, std::array<double, 5> w, double alpha,
                                double gamma, double lambda, double tau) {
   embevo::Genotype g(static_cast<std::size_t>(layout.size()), 0.0);
-  const auto ws = layout.mutable_view(g, embevo::paper_segment::w);
+  const auto ws = layout.mutable_view(g, survival::paper_segment::w);
   std::copy(w.begin(), w.end(), ws.begin());
-  layout.mutable_view(g, embevo::paper_segment::alpha)[0] = alpha;
-  layout.mutable_view(g, embevo::paper_segment::gamma)[0] = gamma;
-  layout.mutable_view(g, embevo::paper_segment::lambda)[0] = lambda;
-  layout.mutable_view(g, embevo::paper_segment::tau)[0] = tau;
+  layout.mutable_view(g, survival::paper_segment::alpha)[0] = alpha;
+  layout.mutable_view(g, survival::paper_segment::gamma)[0] = gamma;
+  layout.mutable_view(g, survival::paper_segment::lambda)[0] = lambda;
+  layout.mutable_view(g, survival::paper_segment::tau)[0] = tau;
   return g;
 }
 
@@ -87,11 +87,12 @@ struct Driver {
   bool first = true;
 
   Driver(const SurvivalConfig& c, std::uint64_t seed, std::vector<embevo::Genotype> g)
-      : config(c), layout(embevo::paper_genotype_layout(c.genotype)), world(c, layout, seed), genotypes(std::move(g)) {
+      : config(c), layout(survival::paper_genotype_layout(c.genotype)), world(c, layout, seed), genotypes(std::move(g)) {
     REQUIRE(static_cast<int>(genotypes.size()) == c.robots);
-    for (const auto& genotype : genotypes) {
-      agents.push_back(world.make_agent());
-      if (!genotype.empty()) world.begin_lifetime(agents.back(), genotype);
+    for (std::size_t r = 0; r < genotypes.size(); ++r) {
+      const embevo::AgentId id{static_cast<int>(r), 0};
+      agents.push_back(world.make_agent(id));
+      if (!genotypes[r].empty()) world.begin_lifetime(agents.back(), genotypes[r], id);
     }
     slots.resize(genotypes.size());
     energy.assign(genotypes.size(), c.evolution.initial_energy);
@@ -165,7 +166,7 @@ using Evolution = embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProport
 
 TEST_CASE("SurvivalWorld: a foraging agent whose jaw is on a battery captures it in the step", "[survival_world]") {
   SurvivalConfig c = still_config(1);
-  Driver d(c, 11, {always_foraging(embevo::paper_genotype_layout(c.genotype))});
+  Driver d(c, 11, {always_foraging(survival::paper_genotype_layout(c.genotype))});
   d.world.mutable_poses()[0] = {{1.25, 1.25}, 0.0};  // jaw at (1.36, 1.25)
   park_batteries(d.world, 1);
   d.battery_on_jaw(0, 0);
@@ -202,7 +203,7 @@ TEST_CASE("SurvivalWorld: captures are judged after the move", "[survival_world]
   for (auto& a : c.task.foraging_actions) a = {250.0, 250.0};
   const double reach = c.batteries.capture_distance;
   REQUIRE(reach >= 0.015);
-  Driver d(c, 12, {always_foraging(embevo::paper_genotype_layout(c.genotype))});
+  Driver d(c, 12, {always_foraging(survival::paper_genotype_layout(c.genotype))});
   d.world.mutable_poses()[0] = {{1.0, 1.25}, 0.0};  // jaw at (1.11, 1.25)
   park_batteries(d.world, 1);
   const Vec2 pack{1.11 + reach + 0.03, 1.25};
@@ -219,7 +220,7 @@ TEST_CASE("SurvivalWorld: captures are judged after the move", "[survival_world]
 
 TEST_CASE("SurvivalWorld: a mating agent has its magnet off and captures nothing", "[survival_world]") {
   SurvivalConfig c = still_config(1);
-  Driver d(c, 13, {always_mating(embevo::paper_genotype_layout(c.genotype))});
+  Driver d(c, 13, {always_mating(survival::paper_genotype_layout(c.genotype))});
   d.world.mutable_poses()[0] = {{1.25, 1.25}, 0.0};
   park_batteries(d.world, 1);
   d.battery_on_jaw(0, 0);
@@ -239,7 +240,7 @@ TEST_CASE("SurvivalWorld: a mating agent has its magnet off and captures nothing
 
 TEST_CASE("SurvivalWorld: the module follows w.x on the world's own selector input", "[survival_world]") {
   const SurvivalConfig c = still_config(1);
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   SECTION("x2 = E / E_max: w = (-0.4, 1, 0, 0, 0) mates iff E / 500 > 0.4, i.e. E > 200") {
     Driver d(c, 14, {make_genotype(layout, {-0.4, 1, 0, 0, 0}, 0.0, 0.0, 0.0, 1.0)});
     d.energy[0] = 150.0;  // w.x = -0.4 + 0.3 = -0.1 <= 0
@@ -269,7 +270,7 @@ TEST_CASE("SurvivalWorld: the module follows w.x on the world's own selector inp
 
 TEST_CASE("SurvivalWorld: selector input and module states on a hand-placed scene", "[survival_world]") {
   SurvivalConfig c = still_config(2);
-  SurvivalWorld world(c, embevo::paper_genotype_layout(c.genotype), 21);
+  SurvivalWorld world(c, survival::paper_genotype_layout(c.genotype), 21);
   // Robot 0 at (1, 1) heading 0: camera at (1.08, 1).
   const Vec2 camera{1.08, 1.0};
   const auto ray = [&](double deg, double distance) {
@@ -352,7 +353,7 @@ TEST_CASE("SurvivalWorld: mating, the tail LEDs and the 50-step cooldown", "[sur
   // action 0; robot 1 always forages and answers every invitation (Section 3.3). Nobody moves, so every
   // initiation outside the cooldown must succeed, and none inside it.
   SurvivalConfig c = still_config(2);
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   Driver d(c, 31, {always_mating(layout), always_foraging(layout)});
   face_to_face(d.world);
   park_batteries(d.world);
@@ -433,7 +434,7 @@ TEST_CASE("SurvivalWorld: only one of the two needs to be out of cooldown to blo
   // After a mating, only robot 1 captures a battery: robot 0's agent is still in its cooldown (no mating
   // behaviour, does not answer), so robot 1's LED is on again but no mating can happen until step 51.
   SurvivalConfig c = still_config(2);
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   // Both always select mating; robot 1 initiates too.
   Driver d(c, 32, {always_mating(layout), always_mating(layout)});
   face_to_face(d.world);
@@ -469,7 +470,7 @@ TEST_CASE("SurvivalWorld: a mating needs both robots in each other's range befor
   // infrared cone: some steps are in range before and after, some only before or only after (Section 3.2).
   SurvivalConfig c = still_config(2);
   for (auto& a : c.task.foraging_actions) a = {167.0, -167.0};
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   Driver d(c, 33, {always_mating(layout), always_foraging(layout)});
   d.world.mutable_poses()[0] = {{1.0, 1.25}, 0.0};
   d.world.mutable_poses()[1] = {{1.5, 1.25}, pi + 0.668};
@@ -503,7 +504,7 @@ TEST_CASE("SurvivalWorld: the first step of a time-sharing re-initializes the se
   // Algorithm 2 lines 2-3: m_old = -1 on the first step, so the module's learner clears its traces and starts
   // from the observed state (Algorithm 3 lines 2-7) even when the same module ran before.
   SurvivalConfig c;  // the paper's actions: the robot drives and its state changes
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   c.robots = 1;
   Driver d(c, 34, {make_genotype(layout, {-1, 0, 0, 0, 0}, 0.1, 0.9, 0.9, 1.0)});
   d.step();
@@ -521,7 +522,7 @@ TEST_CASE("SurvivalWorld: the first step of a time-sharing re-initializes the se
 TEST_CASE("SurvivalWorld: an idle robot stands still, shows no tail LED and never mates", "[survival_world]") {
   SECTION("facing an initiator inside its infrared range") {
     SurvivalConfig c = still_config(2);
-    const auto layout = embevo::paper_genotype_layout(c.genotype);
+    const auto layout = survival::paper_genotype_layout(c.genotype);
     Driver d(c, 41, {embevo::Genotype{}, always_mating(layout)});
     face_to_face(d.world);
     park_batteries(d.world, 1);
@@ -551,7 +552,7 @@ TEST_CASE("SurvivalWorld: an idle robot stands still, shows no tail LED and neve
 
   SECTION("its tail LED goes dark for the other robots' cameras") {
     SurvivalConfig c = still_config(2);
-    const auto layout = embevo::paper_genotype_layout(c.genotype);
+    const auto layout = survival::paper_genotype_layout(c.genotype);
     Driver d(c, 42, {embevo::Genotype{}, always_foraging(layout)});
     // Robot 0 turned away from robot 1: its tail LED (1.10, 1.25) is 0.42 m straight ahead of robot 1's camera
     // (1.52, 1.25).
@@ -570,7 +571,7 @@ TEST_CASE("SurvivalWorld: an idle robot stands still, shows no tail LED and neve
 
   SECTION("among robots driving with the paper's actions") {
     SurvivalConfig c;  // paper settings
-    const auto layout = embevo::paper_genotype_layout(c.genotype);
+    const auto layout = survival::paper_genotype_layout(c.genotype);
     embevo::Rng rng(43);
     std::vector<embevo::Genotype> g{embevo::Genotype{}};
     for (int r = 1; r < c.robots; ++r) g.push_back(layout.random(rng));
@@ -601,7 +602,7 @@ TEST_CASE("SurvivalWorld under the scheduler: an agent that never captures dies 
   c.evolution.num_time_sharings = 2;
   c.evolution.time_sharing_steps = 300;
   c.evolution.generations = 1;
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   SurvivalWorld world(c, layout, 51);
   std::vector<StoredRecord> records;
   Evolution evolution(world, layout, c.evolution, 52, {}, Recorder{&records});
@@ -629,7 +630,7 @@ TEST_CASE("SurvivalWorld under the scheduler: the energy never exceeds E_max", "
   c.evolution.num_time_sharings = 1;
   c.evolution.time_sharing_steps = 20;
   c.evolution.generations = 1;
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   SurvivalWorld world(c, layout, 61);
   std::vector<StoredRecord> records;
   Evolution evolution(world, layout, c.evolution, 62, {}, Recorder{&records});
@@ -660,7 +661,7 @@ TEST_CASE("SurvivalWorld: robots never overlap and stay inside the walls during 
   c.evolution.num_virtual_agents = 2;
   c.evolution.time_sharing_steps = 200;
   c.evolution.generations = 1000;  // never reached here
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   SurvivalWorld world(c, layout, 71);
   embevo::EmbodiedEvolution<SurvivalWorld> evolution(world, layout, c.evolution, 72);
   std::vector<Pose> start(world.poses().begin(), world.poses().end());
@@ -690,7 +691,7 @@ TEST_CASE("SurvivalWorld: the same seeds give the same run, another seed another
   SurvivalConfig c;
   c.evolution.num_virtual_agents = 2;
   c.evolution.time_sharing_steps = 100;
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   const auto poses_after = [&](std::uint64_t world_seed, std::uint64_t evolution_seed, int steps) {
     SurvivalWorld world(c, layout, world_seed);
     embevo::EmbodiedEvolution<SurvivalWorld> evolution(world, layout, c.evolution, evolution_seed);
@@ -707,11 +708,11 @@ TEST_CASE("SurvivalWorld: the same seeds give the same run, another seed another
 }
 
 TEST_CASE("SurvivalWorld: invalid configurations are rejected with the parameter's name", "[survival_world]") {
-  const auto layout = embevo::paper_genotype_layout();
+  const auto layout = survival::paper_genotype_layout();
   const auto message = [&](const SurvivalConfig& c) -> std::string {
     try {
       SurvivalWorld world(c, layout, 1);
-      (void)world.make_agent();
+      (void)world.make_agent({0, 0});
     } catch (const std::invalid_argument& e) {
       return e.what();
     }
@@ -743,7 +744,7 @@ TEST_CASE("SurvivalWorld: an unknown trace kind is rejected at construction, not
   // choices; this guards C++ users).
   SurvivalConfig c;
   c.learning.traces = "dutch";
-  CHECK_THROWS_AS(SurvivalWorld(c, embevo::paper_genotype_layout(), 1), std::invalid_argument);
+  CHECK_THROWS_AS(SurvivalWorld(c, survival::paper_genotype_layout(), 1), std::invalid_argument);
 }
 
 namespace {
@@ -765,7 +766,7 @@ TEST_CASE("SurvivalWorld: with cooldown_answers an agent in its cooldown still a
   // runs on. Robot 1 initiates again: robot 0 answers although cooling down, and its cooldown restarts.
   SurvivalConfig c = still_config(2);
   c.task.cooldown_answers = true;
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   Driver d(c, 32, {always_mating(layout), always_mating(layout)});
   face_to_face(d.world);
   park_batteries(d.world);
@@ -795,7 +796,7 @@ TEST_CASE("SurvivalWorld: cooldown_mating = mating_without_mating_action runs th
           "[survival_world]") {
   SurvivalConfig c = still_config(2);
   c.task.cooldown_mating = CooldownMating::mating_without_mating_action;
-  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto layout = survival::paper_genotype_layout(c.genotype);
   Driver d(c, 33, {always_mating(layout), always_foraging(layout)});
   face_to_face(d.world);
   park_batteries(d.world);
@@ -828,7 +829,7 @@ TEST_CASE("SurvivalWorld: the cooldown's clock and its carry-over across time-sh
     SurvivalConfig c = still_config(2);
     c.task.cooldown_clock = k.clock;
     c.task.cooldown_carries_over = k.carries_over;
-    const auto layout = embevo::paper_genotype_layout(c.genotype);
+    const auto layout = survival::paper_genotype_layout(c.genotype);
     Driver d(c, 35, {always_mating(layout), always_foraging(layout)});
     face_to_face(d.world);
     park_batteries(d.world);
@@ -838,8 +839,8 @@ TEST_CASE("SurvivalWorld: the cooldown's clock and its carry-over across time-sh
     REQUIRE(d.agent(0).cooldown.remaining() == 40);
     // Agent B (a fresh agent, foraging) takes robot 0 for 30 steps; A waits.
     SurvivalAgent a = d.agents[0];
-    d.agents[0] = d.world.make_agent();
-    d.world.begin_lifetime(d.agents[0], always_foraging(layout));
+    d.agents[0] = d.world.make_agent({0, 1});
+    d.world.begin_lifetime(d.agents[0], always_foraging(layout), {0, 1});
     d.first = true;
     for (int t = 0; t < 30; ++t) d.step();
     d.agents[0] = a;
@@ -854,8 +855,8 @@ TEST_CASE("SurvivalWorld: the learning readings reach the learners and the coder
   SurvivalConfig c;
   c.learning.step_divisor = embevo::StepDivisor::active_features;
   c.learning.special_tiles = embevo::SpecialTiles::per_tiling;
-  const SurvivalWorld world(c, embevo::paper_genotype_layout(c.genotype), 3);
-  const SurvivalAgent agent = world.make_agent();
+  const SurvivalWorld world(c, survival::paper_genotype_layout(c.genotype), 3);
+  const SurvivalAgent agent = world.make_agent({0, 0});
   CHECK(agent.foraging.step_divisor() == embevo::StepDivisor::active_features);
   CHECK(agent.mating.step_divisor() == embevo::StepDivisor::active_features);
   CHECK(world.foraging_coder().num_features() == 180 + 9);

@@ -1,0 +1,91 @@
+// The survival task's genotype (examples/survival/task/genotype_layout.hpp): by default exactly Section 3.5's
+// layout (written out gene by gene in tests/support/section35_layout.hpp), and every size and range a parameter.
+#include "survival/task/genotype_layout.hpp"
+
+#include "support/section35_layout.hpp"
+
+#include <embevo/random/xoshiro256.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <limits>
+#include <string>
+#include <variant>
+
+using embevo::GenotypeLayout;
+using embevo::UniformInit;
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+bool same_init(const embevo::InitDistribution& a, const embevo::InitDistribution& b) {
+  if (a.index() != b.index()) return false;
+  if (const auto* ga = std::get_if<embevo::GaussianInit>(&a)) {
+    const auto& gb = std::get<embevo::GaussianInit>(b);
+    return ga->mean == gb.mean && ga->stddev == gb.stddev;
+  }
+  const auto& ua = std::get<UniformInit>(a);
+  const auto& ub = std::get<UniformInit>(b);
+  return ua.lo == ub.lo && ua.hi == ub.hi;
+}
+
+}  // namespace
+
+TEST_CASE("paper_genotype_layout() is Section 3.5's 51 genes: names, offsets, sizes, inits and bounds") {
+  const GenotypeLayout layout = survival::paper_genotype_layout();
+  const GenotypeLayout expected = support::section35_layout();
+  CHECK(layout.size() == 51);
+  REQUIRE(layout.segments().size() == expected.segments().size());
+  for (std::size_t k = 0; k < expected.segments().size(); ++k) {
+    const embevo::Segment& s = layout.segments()[k];
+    const embevo::Segment& e = expected.segments()[k];
+    INFO("segment " << e.name);
+    CHECK(s.name == e.name);
+    CHECK(s.offset == e.offset);
+    CHECK(s.size == e.size);
+    CHECK(same_init(s.init, e.init));
+    CHECK(s.bounds.lower == e.bounds.lower);
+    CHECK(s.bounds.upper == e.bounds.upper);
+  }
+  // The names in paper_segment, in genotype order (G1:5, G6:20, G21:47, G48, G49, G50, G51).
+  CHECK(layout.segment(survival::paper_segment::w).offset == 0);
+  CHECK(layout.segment(survival::paper_segment::v_foraging).offset == 5);
+  CHECK(layout.segment(survival::paper_segment::v_mating).offset == 20);
+  CHECK(layout.segment(survival::paper_segment::alpha).offset == 47);
+  CHECK(layout.segment(survival::paper_segment::gamma).offset == 48);
+  CHECK(layout.segment(survival::paper_segment::lambda).offset == 49);
+  CHECK(layout.segment(survival::paper_segment::tau).offset == 50);
+}
+
+TEST_CASE("PaperGenotypeConfig varies sizes and ranges") {
+  survival::PaperGenotypeConfig config;
+  config.num_selector_weights = 10;  // e.g. a two-output linear selector over five inputs
+  config.alpha_init = UniformInit{0.0, 0.5};
+  config.tau_init = UniformInit{0.1, 2.0};
+  const GenotypeLayout layout = survival::paper_genotype_layout(config);
+  CHECK(layout.size() == 56);
+  CHECK(layout.segment("v_foraging").offset == 10);
+  CHECK(layout.segment("alpha").offset == 52);
+  CHECK(layout.bound_upper(52) == 0.5);
+  CHECK(layout.bound_lower(55) == 0.1);
+  CHECK(layout.bound_upper(55) == inf);
+}
+
+TEST_CASE("PaperGenotypeConfig: alpha's bounds apart from its init range; w and v initialized apart") {
+  survival::PaperGenotypeConfig config;
+  CHECK_FALSE(config.alpha_bounds.has_value());  // Section 3.5: "limited to their initial ranges"
+  config.alpha_bounds = embevo::Bounds::both(0.0, 1.0);  // Section 2.3.3's range of a learning rate
+  config.weight_init = embevo::GaussianInit{0.0, 0.0};
+  config.shaping_init = embevo::GaussianInit{1.5, 0.0};
+  const GenotypeLayout layout = survival::paper_genotype_layout(config);
+  const int alpha = layout.segment("alpha").offset;
+  CHECK(layout.bound_upper(alpha) == 1.0);
+  CHECK(layout.bound_lower(alpha) == 0.0);
+  embevo::Rng rng(4);
+  const auto g = layout.random(rng);
+  CHECK(g[static_cast<std::size_t>(alpha)] <= 1.0 / 3.0);  // still initialized in [0, 1/3)
+  for (int i = 0; i < 5; ++i) CHECK(g[static_cast<std::size_t>(i)] == 0.0);    // w ~ N(0, 0)
+  for (int i = 5; i < 47; ++i) CHECK(g[static_cast<std::size_t>(i)] == 1.5);   // v ~ N(1.5, 0)
+}
+
