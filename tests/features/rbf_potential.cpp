@@ -108,11 +108,11 @@ TEST_CASE("hand-computed phi and Phi at a centre, the paper's 4 x 3 grid") {
   const double g1[3] = {1.0, std::exp(-1.0), std::exp(-4.0)};
   const double s0 = g0[0] + g0[1] + g0[2] + g0[3];
   const double s1 = g1[0] + g1[1] + g1[2];
-  CHECK(s0 == Approx(1.828509).epsilon(1e-6));
-  CHECK(s1 == Approx(1.386195).epsilon(1e-6));
   std::array<double, 15> phi{};
   p.basis(State2::continuous({0.0, 0.0}), phi);
   CHECK(phi[0] == Approx(0.394529).epsilon(1e-5));
+  CHECK(phi[1] == Approx(0.252964).epsilon(1e-5));  // phi_{1,0} = e^{-4/9} / (S0 S1) = 0.641180 / 2.534671
+  CHECK(phi[4] == Approx(0.145139).epsilon(1e-5));  // phi_{0,1} = e^{-1} / (S0 S1) = 0.367879 / 2.534671
   for (int j1 = 0; j1 < 3; ++j1) {
     for (int j0 = 0; j0 < 4; ++j0) {
       CHECK(phi[static_cast<std::size_t>(j0 + 4 * j1)] == Approx(g0[j0] * g1[j1] / (s0 * s1)).epsilon(1e-12));

@@ -2,9 +2,62 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <cstddef>
+#include <cstdint>
 #include <set>
 
 using embevo::Xoshiro256StarStar;
+
+namespace {
+
+// xoshiro256's state transition is linear over GF(2): a 256 x 256 bit matrix, stored as its 256 columns (the
+// image of each unit state), each column a 256-bit state.
+using State = Xoshiro256StarStar::State;
+using Matrix = std::array<State, 256>;
+
+State unit(int bit) {
+  State s{};
+  s[static_cast<std::size_t>(bit / 64)] = std::uint64_t{1} << (bit % 64);
+  return s;
+}
+
+// The matrix applied to a state: the XOR of the columns of the state's set bits.
+State times(const Matrix& m, const State& s) {
+  State out{};
+  for (int bit = 0; bit < 256; ++bit) {
+    if ((s[static_cast<std::size_t>(bit / 64)] >> (bit % 64)) & 1U) {
+      for (std::size_t w = 0; w < 4; ++w) out[w] ^= m[static_cast<std::size_t>(bit)][w];
+    }
+  }
+  return out;
+}
+
+// One step of the engine as a matrix, from the engine itself (its step is checked against the reference outputs).
+Matrix step_matrix() {
+  Matrix m{};
+  for (int bit = 0; bit < 256; ++bit) {
+    auto e = Xoshiro256StarStar::from_state(unit(bit));
+    e();
+    m[static_cast<std::size_t>(bit)] = e.state();
+  }
+  return m;
+}
+
+Matrix square(const Matrix& m) {
+  Matrix out{};
+  for (std::size_t j = 0; j < 256; ++j) out[j] = times(m, m[j]);
+  return out;
+}
+
+// T^(2^k) by k squarings: an independent route to 2^k steps.
+Matrix power_of_two_steps(int k) {
+  Matrix m = step_matrix();
+  for (int i = 0; i < k; ++i) m = square(m);
+  return m;
+}
+
+}  // namespace
 
 TEST_CASE("xoshiro256** reproduces the reference stream from state {1, 2, 3, 4}") {
   // Computed by hand from the reference algorithm: the first output is rotl(2 * 5, 7) * 9 = 11520.
@@ -70,5 +123,35 @@ TEST_CASE("derive_seed gives distinct seeds per stream and per master") {
     for (std::uint64_t index = 0; index < 50; ++index) seeds.insert(embevo::derive_seed(master, index));
   }
   CHECK(seeds.size() == 1000);
-  CHECK(embevo::derive_seed(5, 3) == embevo::derive_seed(5, 3));
+  // Known answers, computed apart from the library (a few lines of Python of the documented formula: SplitMix64
+  // run twice from master ^ (0xD1B54A32D192ED03 * (index + 1)), the second output).
+  CHECK(embevo::derive_seed(5, 3) == 0x20F58F367652E0D6ULL);
+  CHECK(embevo::derive_seed(0, 0) == 0x75856F745165F252ULL);
+  CHECK(embevo::derive_seed(2011, 0) == 0xB49739B7039DBAADULL);
+}
+
+TEST_CASE("the GF(2) matrix route agrees with single steps: T^(2^10) is 1024 steps") {
+  // Checks the test's own machinery before it is trusted with 2^128.
+  const Matrix m = power_of_two_steps(10);
+  Xoshiro256StarStar e(2021);
+  const State start = e.state();
+  for (int i = 0; i < 1024; ++i) e();
+  CHECK(times(m, start) == e.state());
+  CHECK_FALSE(times(power_of_two_steps(9), start) == e.state());
+}
+
+TEST_CASE("jump() advances by exactly 2^128 steps (the step matrix squared 128 times)") {
+  const Matrix t128 = power_of_two_steps(128);
+  for (const std::uint64_t seed : {1ULL, 42ULL, 0xDEADBEEFULL}) {
+    Xoshiro256StarStar e(seed);
+    const State start = e.state();
+    e.jump();
+    CHECK(e.state() == times(t128, start));
+  }
+  // And from a state with a single bit set, where any wrong term of the jump polynomial shows.
+  for (const int bit : {0, 63, 64, 200, 255}) {
+    auto e = Xoshiro256StarStar::from_state(unit(bit));
+    e.jump();
+    CHECK(e.state() == t128[static_cast<std::size_t>(bit)]);
+  }
 }
