@@ -68,3 +68,8 @@ add_test(NAME packaging_fetchcontent COMMAND ${CMAKE_CTEST_COMMAND}
   --test-command consumer)
 set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
 set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)
+
+# Every relative link of README.md and docs/*.md, and every docs/ path named in the sources, resolves
+# (scripts/check_links.cmake: CMake alone, no other tool).
+add_test(NAME docs_links
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/scripts/check_links.cmake)

@@ -1,7 +1,7 @@
 // The battery packs of the survival arena (Section 3.2): eight packs lie in the arena; a virtual agent captures
 // one by turning on its robot's latching magnet (always on while the foraging module runs, Section 3.3), and a
 // captured pack moves at once to a new, randomly selected position. The paper leaves the capture geometry and
-// "randomly selected" open; our choices (docs/model_physics.md gives the reasons):
+// "randomly selected" open; our choices (docs/MODEL.md, "Battery packs", gives the reasons):
 //   - capture: the magnet is on and the pack's centre is within capture_distance of the robot's jaw point (the
 //     nose, RobotGeometry::jaw); of several such packs the closest is taken; at most one pack per robot per step;
 //   - robots are served in a caller-given order (the step's random permutation), so when two jaws reach one

@@ -7,7 +7,7 @@
 // invitation, even if the virtual agent controlling the other robot was executing the foraging behavior",
 // and "After a successful mating, a virtual agent could not execute the mating behavior again until it had
 // captured a battery pack, or until 50 time steps had passed. During this time the tail LED was turned off.")
-// docs/model_sensing.md gives the reason for every choice.
+// docs/MODEL.md ("Infrared and mating") gives the reason for every choice.
 #pragma once
 
 #include "survival/arena/geometry.hpp"

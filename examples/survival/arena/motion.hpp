@@ -1,6 +1,6 @@
 // Motion of the robots in the walled survival arena (Section 3.2: 2.5 m x 2.5 m; Section 5: 1.25 m x 1.75 m),
 // one 240 ms learning step at a time (Section 3.3). The paper does not describe its simulator's physics; the
-// choices below are ours and docs/model_physics.md gives the reasons:
+// choices below are ours and docs/MODEL.md ("Collisions") gives the reasons:
 //   - a robot's body is a disc of radius r (geometry.hpp); walls and the other robots block it, battery packs
 //     do not (a robot drives over a pack; it captures it with the jaw, batteries.hpp);
 //   - robots move one after the other in a caller-given order (a fresh random permutation each step, so no

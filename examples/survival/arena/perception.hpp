@@ -7,7 +7,7 @@
 //    foraging (s1 angle, s2 distance to the closest battery) and mating (s1 face / tail LED selector, s2 angle,
 //    s3 distance);
 //  - the selector network's input x1..x5 of Section 3.4.
-// docs/model_sensing.md gives the reason for every choice.
+// docs/MODEL.md ("Not-visible memory", "Module states", "Selector input") gives the reason for every choice.
 #pragma once
 
 #include "survival/arena/geometry.hpp"

@@ -4,7 +4,7 @@
 // deviation of 1° for all angle states, and ... 2 cm for all distance states").
 //
 // Angles are measured from the camera axis (the robot's heading), positive to the LEFT (counter-clockwise);
-// distances from the camera to the target point. docs/model_sensing.md gives the reason for every choice.
+// distances from the camera to the target point. docs/MODEL.md ("Vision") gives the reason for every choice.
 #pragma once
 
 #include "survival/arena/geometry.hpp"
