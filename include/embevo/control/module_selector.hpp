@@ -49,6 +49,7 @@ class LinearModuleSelector {
     return weight_matrix() * x;
   }
 
+  // Algorithm 2 line 7: m = argmax_j (w x)_j, the first maximal output on ties.
   [[nodiscard]] int select(const Input& x) const noexcept {
     const Output out = outputs(x);
     assert(!out.hasNaN());  // NaN weights
@@ -59,6 +60,7 @@ class LinearModuleSelector {
     return best;
   }
 
+  // The weights w (a view, usually of the genotype's w segment).
   [[nodiscard]] std::span<const double> weights() const noexcept { return weights_; }
 
  private:
@@ -107,6 +109,7 @@ class ThresholdModuleSelector {
   // Lines 7a-7d: 0 if w x <= threshold, else 1.
   [[nodiscard]] int select(const Input& x) const noexcept { return output(x) <= threshold_ ? 0 : 1; }
 
+  // The weights w (a view) and the threshold of line 7a.
   [[nodiscard]] std::span<const double> weights() const noexcept { return weights_; }
   [[nodiscard]] double threshold() const noexcept { return threshold_; }
 

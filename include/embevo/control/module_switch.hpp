@@ -11,6 +11,7 @@
 
 namespace embevo {
 
+// One agent's m and m_old (Algorithm 2 lines 2-7).
 class ModuleSwitch {
  public:
   static constexpr int none = -1;

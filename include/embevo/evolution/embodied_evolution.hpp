@@ -87,6 +87,8 @@ struct EvolutionResult {
   }
 };
 
+// Algorithm 1 over a World's N_sub robots (the header comment maps every line); ReprodCond() and the observer are
+// template parameters, called directly.
 template <EmbodiedWorld World, class Reproduction = EnergyProportionalReproduction, class Observer = NullObserver>
   requires ReproductionCondition<Reproduction> && EvolutionObserver<Observer>
 class EmbodiedEvolution {
@@ -258,6 +260,7 @@ class EmbodiedEvolution {
 
   // N_sub, the world's num_robots().
   [[nodiscard]] int num_robots() const noexcept { return num_robots_; }
+  // The configuration and the genotype layout the scheduler was built with.
   [[nodiscard]] const EmbodiedEvolutionConfig& config() const noexcept { return config_; }
   [[nodiscard]] const GenotypeLayout& layout() const noexcept { return layout_; }
   // GenOps() with config().genetic_operators.
@@ -307,6 +310,7 @@ class EmbodiedEvolution {
   // The observer given to the constructor (it receives the records and summaries).
   [[nodiscard]] Observer& observer() noexcept { return report_.observer(); }
   [[nodiscard]] const Observer& observer() const noexcept { return report_.observer(); }
+  // ReprodCond() (Algorithm 1 line 13).
   [[nodiscard]] const Reproduction& reproduction() const noexcept { return reproduction_; }
 
  private:

@@ -16,6 +16,7 @@
 
 namespace embevo {
 
+// The records and per-generation summaries of one run, for an observer (observer.hpp).
 template <class Observer>
   requires EvolutionObserver<Observer>
 class GenerationReport {
@@ -49,6 +50,7 @@ class GenerationReport {
     }
   }
 
+  // The observer the records and summaries go to.
   [[nodiscard]] Observer& observer() noexcept { return observer_; }
   [[nodiscard]] const Observer& observer() const noexcept { return observer_; }
   // The generations reported (0 .. generations() - 1).

@@ -60,6 +60,7 @@ class GeneticOperators {
   // stddev is negative or not finite: validate(GeneticOperatorConfig).
   explicit GeneticOperators(GeneticOperatorConfig config = {}) : config_(config) { validate(config_); }
 
+  // p_c, p_m and sigma.
   [[nodiscard]] const GeneticOperatorConfig& config() const noexcept { return config_; }
 
   // Mutation alone (the odd one out of the centralized pairing).

@@ -45,18 +45,22 @@ struct Bounds {
   double lower = -std::numeric_limits<double>::infinity();
   double upper = std::numeric_limits<double>::infinity();
 
+  // No bound (the paper's w and v), both ends (alpha, gamma, lambda), or a lower end only (tau).
   [[nodiscard]] static constexpr Bounds none() noexcept { return Bounds{}; }
   [[nodiscard]] static constexpr Bounds both(double lo, double hi) noexcept { return Bounds{lo, hi}; }
   [[nodiscard]] static constexpr Bounds lower_only(double lo) noexcept {
     return Bounds{lo, std::numeric_limits<double>::infinity()};
   }
 
+  // x moved to the nearest end if outside [lower, upper].
   [[nodiscard]] constexpr double clamp(double x) const noexcept {
     return x < lower ? lower : (x > upper ? upper : x);
   }
+  // lower <= x <= upper (false for NaN).
   [[nodiscard]] constexpr bool contains(double x) const noexcept { return x >= lower && x <= upper; }
 };
 
+// A named run of genes: genotype[offset .. offset + size), drawn from `init` and kept in `bounds`.
 struct Segment {
   std::string name;
   int offset = 0;  // index of the segment's first gene in the genotype
@@ -77,6 +81,7 @@ double draw_gene(const InitDistribution& init, G& rng) noexcept {
 
 }  // namespace detail
 
+// The segments of a genotype, in gene order, with per-gene bounds precomputed for clamp().
 class GenotypeLayout {
  public:
   // Appends a segment of `size` genes after the existing ones. Throws std::invalid_argument for an empty or
@@ -120,8 +125,10 @@ class GenotypeLayout {
 
   // Total number of genes.
   [[nodiscard]] int size() const noexcept { return size_; }
+  // The segments, in gene order.
   [[nodiscard]] const std::vector<Segment>& segments() const noexcept { return segments_; }
 
+  // Whether a segment is named `name`.
   [[nodiscard]] bool has_segment(std::string_view name) const noexcept { return find(name) != nullptr; }
 
   // Throws std::invalid_argument naming the segment (and listing the known ones) if there is none.

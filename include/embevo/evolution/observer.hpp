@@ -48,6 +48,7 @@ struct GenerationSummary {
   double final_energy_sum = 0.0;
   std::int64_t agent_steps = 0;  // the scheduler's total agent-steps when the generation was completed by all
 
+  // Adds one agent's record to the totals.
   void add(const AgentRecord& record) noexcept {
     ++agents;
     survivors += record.survived ? 1 : 0;

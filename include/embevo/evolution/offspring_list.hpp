@@ -26,6 +26,7 @@
 
 namespace embevo {
 
+// One robot's O (Algorithm 1): append() during its generation, turn_over() at its end.
 class OffspringList {
  public:
   // Reserves room for `capacity` offspring (the genotypes themselves are allocated when first appended).

@@ -24,11 +24,13 @@ concept ReproductionCondition = RandomEngine64<G> && requires(const C& condition
 // Equation 11: reproductive with probability p_mate = E / E_max, clamped to [0, 1] (so E <= 0 never,
 // E >= E_max always). Always one uniform draw, whatever E, so the stream does not depend on the energy.
 struct EnergyProportionalReproduction {
+  // p_mate = E / E_max, clamped to [0, 1].
   [[nodiscard]] static constexpr double probability(double energy, double max_energy) noexcept {
     const double p = energy / max_energy;
     return p < 0.0 ? 0.0 : (p > 1.0 ? 1.0 : p);
   }
 
+  // ReprodCond(E, E_max): one bernoulli(p_mate) draw.
   template <RandomEngine64 G>
   [[nodiscard]] bool operator()(double energy, double max_energy, G& rng) const noexcept {
     assert(max_energy > 0.0);

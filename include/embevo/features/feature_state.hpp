@@ -15,15 +15,19 @@ template <std::size_t D>
 struct FeatureState {
   static constexpr std::size_t dimensions = D;
 
-  std::array<double, D> x{};  // continuous inputs in [0, 1]; used only when special < 0
+  std::array<double, D> x{};  // continuous inputs (in the coder's box; [0, 1] for the RBF potential); used only
+                              // when special < 0
   int selector = 0;           // which tile set / potential grid, 0 .. selectors-1
   int special = -1;           // -1: continuous state; k >= 0: special state k (x and selector ignored)
 
+  // Whether this is one of the discrete special states (the paper's not-visible states).
   [[nodiscard]] constexpr bool is_special() const noexcept { return special >= 0; }
 
+  // A continuous state x = values, in the tile set / potential grid `selector_value`.
   static constexpr FeatureState continuous(const std::array<double, D>& values, int selector_value = 0) noexcept {
     return FeatureState{values, selector_value, -1};
   }
+  // Special state k (k >= 0), e.g. the survival task's not-visible state k.
   static constexpr FeatureState special_state(int k) noexcept { return FeatureState{{}, 0, k}; }
 };
 
@@ -31,9 +35,10 @@ struct FeatureState {
 // continuous state, a single feature for a special state. Fixed capacity, no allocation.
 template <std::size_t MaxActive>
 struct ActiveFeatures {
-  std::array<int, MaxActive> index{};
+  std::array<int, MaxActive> index{};  // index[0 .. count) are the active features, in tiling order
   int count = 0;
 
+  // I_s as a range and by position.
   [[nodiscard]] constexpr const int* begin() const noexcept { return index.data(); }
   [[nodiscard]] constexpr const int* end() const noexcept { return index.data() + count; }
   [[nodiscard]] constexpr int size() const noexcept { return count; }

@@ -69,6 +69,7 @@ constexpr std::uint64_t hash_word(std::uint64_t h, std::uint64_t word) noexcept 
 
 }  // namespace detail
 
+// N_t tilings of a D-dimensional box (the header comment gives the formulas); active(s) is I_s.
 template <std::size_t D, std::size_t NumTilings>
 class TileCoder {
   static_assert(D >= 1, "TileCoder needs at least one continuous dimension");
@@ -166,6 +167,7 @@ class TileCoder {
     }
   }
 
+  // The configuration the coder was built with.
   [[nodiscard]] const Config& config() const noexcept { return config_; }
   // n_t^m of Algorithm 3: selectors * N_t * prod_d (n_d + 1) (or hash_features) + specials (times N_t with
   // SpecialTiles::per_tiling).

@@ -32,22 +32,28 @@ class Xoshiro256StarStar {
   using result_type = std::uint64_t;
   using State = std::array<std::uint64_t, 4>;
 
+  // The stream of `seed` (reseed()).
   explicit constexpr Xoshiro256StarStar(std::uint64_t seed = 0) noexcept { reseed(seed); }
 
+  // The engine with the given state (a checkpoint from state()). The all-zero state is a fixed point: never pass it.
   static constexpr Xoshiro256StarStar from_state(const State& state) noexcept {
     Xoshiro256StarStar engine;
     engine.s_ = state;
     return engine;
   }
 
+  // Restarts at the stream of `seed`: the state is the next four SplitMix64 outputs from `seed` (as the authors
+  // recommend), never all zero.
   constexpr void reseed(std::uint64_t seed) noexcept {
     std::uint64_t sm = seed;
     for (auto& word : s_) word = splitmix64(sm);
   }
 
+  // The UniformRandomBitGenerator range: every 64-bit value.
   static constexpr result_type min() noexcept { return 0; }
   static constexpr result_type max() noexcept { return std::numeric_limits<result_type>::max(); }
 
+  // The next output, rotl(s1 * 5, 7) * 9, then the state's linear step.
   constexpr result_type operator()() noexcept {
     const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
     const std::uint64_t t = s_[1] << 17;
