@@ -10,7 +10,6 @@
 #include "survival/output/atomic_file.hpp"
 #include "survival/task/survival_world.hpp"
 
-#include <embevo/evolution/embodied_evolution.hpp>
 #include <embevo/evolution/lifetime_evaluation.hpp>
 
 #include <nlohmann/json.hpp>
@@ -18,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
@@ -101,35 +101,16 @@ TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::
   // Phase 1: the standard experiment, 4 robots.
   survival::SurvivalConfig c1 = large;
   c1.evolution.generations = phase1;
-  t.phase1.run = run;
-  t.phase1.selection = "phase1";
-  std::vector<embevo::Genotype> carried;
-  {
-    survival::SurvivalWorld world(c1, layout, survival::world_seed(t.seed));
-    survival::RunRecorder recorder(c1, layout, t.phase1, nullptr);
-    embevo::EmbodiedEvolution<survival::SurvivalWorld, embevo::EnergyProportionalReproduction, survival::RunRecorder>
-        evolution(world, layout, c1.evolution, survival::evolution_seed(t.seed), {}, recorder);
-    evolution.run();
-    // The subpopulations of robots 0 and 1 as they stand after their last reported generation.
-    for (int r = 0; r < small.robots; ++r) {
-      for (const auto& g : evolution.final_subpopulation(r)) carried.push_back(g);
-    }
-  }
-  // Phase 2: two subpopulations in the small arena.
+  t.phase1 = survival::run_evolution(c1, run);
+  // The subpopulations of robots 0 and 1 as they stand after their last reported generation (robot-major).
+  const auto n_carried = static_cast<std::size_t>(small.robots) * static_cast<std::size_t>(c1.evolution.num_virtual_agents);
+  const std::vector<embevo::Genotype> carried(t.phase1.final_population.begin(),
+                                              t.phase1.final_population.begin() + static_cast<std::ptrdiff_t>(n_carried));
+  // Phase 2: two subpopulations in the small arena, from the run's second seed.
   survival::SurvivalConfig c2 = small;
   c2.evolution.generations = phase2;
   c2.run.save_every = 0;
-  t.phase2.run = run;
-  t.phase2.selection = "phase2";
-  {
-    const std::uint64_t seed2 = embevo::derive_seed(t.seed, 2);
-    survival::SurvivalWorld world(c2, layout, survival::world_seed(seed2));
-    survival::RunRecorder recorder(c2, layout, t.phase2, nullptr);
-    embevo::EmbodiedEvolution<survival::SurvivalWorld, embevo::EnergyProportionalReproduction, survival::RunRecorder>
-        evolution(world, layout, c2.evolution, survival::evolution_seed(seed2), {}, recorder);
-    evolution.set_population(carried);
-    evolution.run();
-  }
+  t.phase2 = survival::run_evolution_from_seed(c2, run, embevo::derive_seed(t.seed, 2), nullptr, carried);
   // The best individual of each subpopulation in phase 2's last generation.
   const survival::SavedPopulation& last = t.phase2.populations.back();
   for (int r = 0; r < small.robots; ++r) {

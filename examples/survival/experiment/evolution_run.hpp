@@ -217,14 +217,16 @@ inline std::uint64_t run_seed(std::uint64_t master, int run) {
 inline std::uint64_t world_seed(std::uint64_t run_seed_value) { return embevo::derive_seed(run_seed_value, 0); }
 inline std::uint64_t evolution_seed(std::uint64_t run_seed_value) { return embevo::derive_seed(run_seed_value, 1); }
 
-// Runs one evolutionary run to its last generation. The first generation is random (Algorithm 1 line 1) unless
-// `initial_population` gives its N_sub x N_va genotypes (robot by robot), e.g. a population saved by another run.
-inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgress* progress = nullptr,
-                               std::span<const embevo::Genotype> initial_population = {}) {
+// Runs one evolutionary run to its last generation from the run's own seed `seed` (the world's and the scheduler's
+// seeds are derived from it). The first generation is random (Algorithm 1 line 1) unless `initial_population`
+// gives its N_sub x N_va genotypes (robot by robot), e.g. a population saved by another run.
+inline RunResult run_evolution_from_seed(const SurvivalConfig& config, int run, std::uint64_t seed,
+                                         RunProgress* progress = nullptr,
+                                         std::span<const embevo::Genotype> initial_population = {}) {
   RunResult result;
   result.run = run;
-  result.selection = config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized";
-  result.seed = run_seed(config.run.seed, run);
+  result.selection = std::string(embevo::selection_scheme_name(config.evolution.selection));
+  result.seed = seed;
   const embevo::GenotypeLayout layout = paper_genotype_layout(config.genotype);
   SurvivalWorld world(config, layout, world_seed(result.seed));
   RunRecorder recorder(config, layout, result, progress);
@@ -237,6 +239,12 @@ inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgres
   result.agent_steps = evolved.agent_steps;
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+// Run k of the master seed config.run.seed: run_evolution_from_seed with run_seed(config.run.seed, k).
+inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgress* progress = nullptr,
+                               std::span<const embevo::Genotype> initial_population = {}) {
+  return run_evolution_from_seed(config, run, run_seed(config.run.seed, run), progress, initial_population);
 }
 
 }  // namespace survival
