@@ -21,6 +21,10 @@ target_include_directories(embevo INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(embevo INTERFACE cxx_std_20)
+# Reproducibility, not optimization: without it GCC (and Clang with -ffp-contract=fast) fuses a*b + c into one
+# rounding where the target has FMA (aarch64, x86 with -march=haswell), and results then differ between platforms
+# (docs/math.md). On targets without FMA (x86-64's baseline) it changes nothing.
+target_compile_options(embevo INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-ffp-contract=off>)
 target_link_libraries(embevo INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 if(EMBEVO_BUILD_TESTS OR EMBEVO_BUILD_EXAMPLES OR EMBEVO_BUILD_BENCHMARKS)

@@ -62,3 +62,36 @@ add_test(NAME packaging_fetchcontent COMMAND ${CMAKE_CTEST_COMMAND}
   --test-command consumer)
 set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
 set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)
+
+# embevo::math gives the same bits whatever the instruction set: the fingerprint program built for the baseline and
+# with -march=haswell (FMA, AVX2 gathers) prints the same. With GCC, a third build without -ffp-contract=off must
+# differ (WILL_FAIL), which shows that the comparison can fail and that the embevo target's flag is what matters.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=haswell EMBEVO_HAVE_MARCH_HASWELL)
+set(embevo_cpu_has_fma FALSE)
+if(EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo embevo_cpuinfo)
+  if(embevo_cpuinfo MATCHES "[ \t]fma[ \t\n]" AND embevo_cpuinfo MATCHES "[ \t]avx2[ \t\n]")
+    set(embevo_cpu_has_fma TRUE)
+  endif()
+endif()
+add_executable(math_fingerprint support/math_fingerprint.cpp)
+target_link_libraries(math_fingerprint PRIVATE embevo::embevo embevo_settings)
+if(EMBEVO_HAVE_MARCH_HASWELL AND embevo_cpu_has_fma)
+  add_executable(math_fingerprint_haswell support/math_fingerprint.cpp)
+  target_link_libraries(math_fingerprint_haswell PRIVATE embevo::embevo embevo_settings)
+  target_compile_options(math_fingerprint_haswell PRIVATE -march=haswell)
+  add_test(NAME test_math_same_bits_with_fma COMMAND ${CMAKE_COMMAND} -DFIRST=$<TARGET_FILE:math_fingerprint>
+    -DSECOND=$<TARGET_FILE:math_fingerprint_haswell> -P ${CMAKE_CURRENT_SOURCE_DIR}/support/compare_outputs.cmake)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_executable(math_fingerprint_contracted support/math_fingerprint.cpp)
+    target_link_libraries(math_fingerprint_contracted PRIVATE embevo::embevo embevo_settings)
+    target_compile_options(math_fingerprint_contracted PRIVATE -march=haswell -ffp-contract=fast)
+    add_test(NAME test_math_contraction_changes_bits COMMAND ${CMAKE_COMMAND}
+      -DFIRST=$<TARGET_FILE:math_fingerprint> -DSECOND=$<TARGET_FILE:math_fingerprint_contracted>
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/support/compare_outputs.cmake)
+    set_tests_properties(test_math_contraction_changes_bits PROPERTIES WILL_FAIL TRUE)
+  endif()
+else()
+  message(STATUS "embevo: no -march=haswell build of the math fingerprint (compiler or CPU without FMA/AVX2)")
+endif()

@@ -1,0 +1,45 @@
+// The two sources of elementary functions that the library's components can be built on, as types with static
+// members, so that a component takes one as a template argument and pays no call through a pointer:
+//   LibmMath      the C library's (std::exp, ...): fast and accurate, but its last bits differ between C libraries
+//                 and platforms (glibc versions, macOS, Windows);
+//   PortableMath  embevo::math (elementary.hpp): the same bits on every IEEE-754 platform and compiler.
+// DefaultMath is the one the library's components use unless told otherwise. It stays LibmMath until the survival
+// task's outputs are regenerated with the portable functions (docs/math.md); then it becomes PortableMath.
+#pragma once
+
+#include <embevo/math/elementary.hpp>
+
+#include <cmath>
+#include <concepts>
+
+namespace embevo {
+
+struct LibmMath {
+  static constexpr bool portable = false;
+  [[nodiscard]] static double exp(double x) noexcept { return std::exp(x); }
+  [[nodiscard]] static double log(double x) noexcept { return std::log(x); }
+  [[nodiscard]] static double sin(double x) noexcept { return std::sin(x); }
+  [[nodiscard]] static double cos(double x) noexcept { return std::cos(x); }
+  [[nodiscard]] static double atan2(double y, double x) noexcept { return std::atan2(y, x); }
+};
+
+struct PortableMath {
+  static constexpr bool portable = true;
+  [[nodiscard]] static double exp(double x) noexcept { return math::exp(x); }
+  [[nodiscard]] static double log(double x) noexcept { return math::log(x); }
+  [[nodiscard]] static double sin(double x) noexcept { return math::sin(x); }
+  [[nodiscard]] static double cos(double x) noexcept { return math::cos(x); }
+  [[nodiscard]] static double atan2(double y, double x) noexcept { return math::atan2(y, x); }
+};
+
+// A type that provides the elementary functions the components call.
+template <class M>
+concept MathBackend = requires(double x) {
+  { M::exp(x) } -> std::same_as<double>;
+  { M::log(x) } -> std::same_as<double>;
+  { M::atan2(x, x) } -> std::same_as<double>;
+};
+
+using DefaultMath = LibmMath;
+
+}  // namespace embevo

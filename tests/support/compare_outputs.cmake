@@ -1,0 +1,10 @@
+# Runs FIRST and SECOND and fails unless both succeed and print the same (cmake -DFIRST=... -DSECOND=... -P this).
+execute_process(COMMAND ${FIRST} OUTPUT_VARIABLE first_out RESULT_VARIABLE first_rc)
+execute_process(COMMAND ${SECOND} OUTPUT_VARIABLE second_out RESULT_VARIABLE second_rc)
+if(NOT first_rc EQUAL 0 OR NOT second_rc EQUAL 0)
+  message(FATAL_ERROR "compare_outputs: a program failed (${first_rc}, ${second_rc})")
+endif()
+if(NOT first_out STREQUAL second_out)
+  message(FATAL_ERROR "compare_outputs: the outputs differ\n${FIRST}:\n${first_out}\n${SECOND}:\n${second_out}")
+endif()
+message(STATUS "same output:\n${first_out}")
