@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cfloat>
+#include <utility>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -375,4 +377,141 @@ TEST_CASE("masked epsilon-greedy: the random action is uniform over the allowed 
   CHECK(counts[1] == 0);
   CHECK(counts[2] == 0);
   CHECK(chi_square(std::array<int, 2>{counts[0], counts[3]}, {0.5, 0.5}, n) < 10.828);
+}
+
+TEST_CASE("softmax at extreme ranges: a spread of Q beyond DBL_MAX does not overflow (issue 11, item 10)") {
+  // Q = (1e308, -1e308), tau = 1e308: the exponent of action 1 is -2e308 / 1e308 = -2, so P = (1, e^-2) / (1 + e^-2)
+  // = (0.880797, 0.119203). q_1 - q_0 = -2e308 overflows a double; the halved difference does not.
+  const ActionValues<2> q(1e308, -1e308);
+  const double p1 = std::exp(-2.0) / (1.0 + std::exp(-2.0));
+  const auto p = embevo::softmax_probabilities(q, 1e308);
+  CHECK(p[0] == Approx(1.0 - p1).epsilon(1e-15));
+  CHECK(p[1] == Approx(p1).epsilon(1e-14));
+  const auto portable = embevo::softmax_probabilities<embevo::PortableMath>(q, 1e308);
+  CHECK(portable[1] == Approx(p1).epsilon(1e-14));
+  // select samples it: n = 40000, sd = sqrt(n p (1-p)) = 64.8, 4 sd.
+  for (const bool use_portable : {false, true}) {
+    Rng rng(1201);
+    const int n = 40000;
+    int ones = 0;
+    for (int i = 0; i < n; ++i) {
+      const int a = use_portable ? embevo::PortableBoltzmannPolicy(1e308).select(q, rng)
+                                 : BoltzmannPolicy(1e308).select(q, rng);
+      ones += a;
+    }
+    CHECK(std::abs(ones - p1 * n) < 260.0);
+  }
+  // The masked form too; and DBL_MAX against -DBL_MAX with tau = 1 gives P = (1, 0) without NaN.
+  CHECK(BoltzmannPolicy(1e308).probabilities(q, embevo::ActionMask{0b11})[1] == Approx(p1).epsilon(1e-14));
+  const auto extreme = embevo::softmax_probabilities(ActionValues<2>(DBL_MAX, -DBL_MAX), 1.0);
+  CHECK(extreme[0] == 1.0);
+  CHECK(extreme[1] == 0.0);
+}
+
+TEST_CASE("softmax_probabilities follows the greedy threshold, as select does (issue 11, item 10)") {
+  // 0 < tau < 0.001: select is greedy, so the distribution is the greedy one (ties shared), not Eq. 6.
+  const ActionValues<3> q(0.0, 1e-5, 1e-5);
+  const auto p = embevo::softmax_probabilities(q, 0.0005);
+  CHECK(p[0] == 0.0);
+  CHECK(p[1] == 0.5);
+  CHECK(p[2] == 0.5);
+  CHECK(embevo::softmax_probabilities(q, 0.0)[1] == 0.5);  // tau = 0 is allowed and greedy
+  // A custom threshold; at tau = threshold it is Eq. 6 again.
+  CHECK(embevo::softmax_probabilities(q, 0.005, 0.01)[0] == 0.0);
+  const auto soft = embevo::softmax_probabilities(q, 0.001);
+  CHECK(soft[0] == Approx(1.0 / (1.0 + 2.0 * std::exp(0.01))).epsilon(1e-12));
+  // The policy's own distribution uses its own threshold.
+  CHECK(BoltzmannPolicy(0.005, 0.01).probabilities(q)[0] == 0.0);
+  CHECK(BoltzmannPolicy(0.005).probabilities(q)[0] > 0.3);
+}
+
+namespace {
+
+// Chi-square of select's frequencies against action_probabilities, over the actions of positive probability (the
+// others must never be chosen); returns the statistic and the degrees of freedom.
+template <int N, class Policy>
+std::pair<double, int> check_against_probabilities(const Policy& policy, const ActionValues<N>& q,
+                                                   embevo::ActionMask allowed, std::uint64_t seed, int n) {
+  const ActionValues<N> p = embevo::action_probabilities(policy, q, allowed);
+  REQUIRE(p.sum() == Approx(1.0).epsilon(1e-12));
+  Rng rng(seed);
+  std::array<int, N> counts{};
+  for (int i = 0; i < n; ++i) {
+    const int a = allowed == embevo::all_actions ? policy.select(q, rng) : policy.select(q, rng, allowed);
+    ++counts[static_cast<std::size_t>(a)];
+  }
+  double chi2 = 0.0;
+  int cells = 0;
+  for (int a = 0; a < N; ++a) {
+    if (p[a] == 0.0) {
+      REQUIRE(counts[static_cast<std::size_t>(a)] == 0);
+      continue;
+    }
+    const double expected = p[a] * n;
+    chi2 += (counts[static_cast<std::size_t>(a)] - expected) * (counts[static_cast<std::size_t>(a)] - expected) /
+            expected;
+    ++cells;
+  }
+  return {chi2, cells - 1};
+}
+
+// Upper 0.001 quantiles of chi-square with 0 .. 6 degrees of freedom (0: a single cell, the statistic is 0).
+constexpr double kChi2Critical[7] = {1e-9, 10.828, 13.816, 16.266, 18.467, 20.515, 22.458};
+
+}  // namespace
+
+TEST_CASE("action_probabilities is the distribution select samples, for every policy, with and without masks") {
+  const ActionValues<5> q(0.3, 1.0, 1.0, -0.5, 0.7);  // a tie at the maximum (actions 1 and 2)
+  const embevo::ActionMask masks[] = {embevo::all_actions, embevo::ActionMask{0b11101}, embevo::ActionMask{0b11001},
+                                      embevo::ActionMask{0b00100}};
+  std::uint64_t seed = 1300;
+  for (const embevo::ActionMask mask : masks) {
+    INFO("mask " << mask);
+    for (const double tau : {0.0, 0.0005, 0.001, 0.3, 2.0}) {
+      INFO("tau " << tau);
+      const auto [chi2, df] = check_against_probabilities(BoltzmannPolicy(tau), q, mask, ++seed, 30000);
+      CHECK(chi2 < kChi2Critical[df]);
+      const auto [chi2p, dfp] = check_against_probabilities(embevo::PortableBoltzmannPolicy(tau), q, mask, ++seed, 30000);
+      CHECK(chi2p < kChi2Critical[dfp]);
+    }
+    for (const double eps : {0.0, 0.1, 1.0}) {
+      INFO("epsilon " << eps);
+      const auto [chi2, df] = check_against_probabilities(EpsilonGreedyPolicy(eps), q, mask, ++seed, 30000);
+      CHECK(chi2 < kChi2Critical[df]);
+    }
+    const auto [chi2, df] = check_against_probabilities(GreedyPolicy{}, q, mask, ++seed, 30000);
+    CHECK(chi2 < kChi2Critical[df]);
+  }
+  // Hand values: greedy over the tie {1, 2}; epsilon-greedy with eps = 0.1 over all 5: 0.02 + 0.9 * 0.5 on 1, 2.
+  const auto g = embevo::action_probabilities(GreedyPolicy{}, q);
+  CHECK(g[1] == 0.5);
+  CHECK(g[2] == 0.5);
+  CHECK(g[0] == 0.0);
+  const auto e = embevo::action_probabilities(EpsilonGreedyPolicy(0.1), q);
+  CHECK(e[1] == Approx(0.02 + 0.45).epsilon(1e-15));
+  CHECK(e[3] == Approx(0.02).epsilon(1e-15));
+  // With action 2 masked out, the greedy maximum is action 1 alone.
+  CHECK(embevo::action_probabilities(GreedyPolicy{}, q, embevo::ActionMask{0b11011})[1] == 1.0);
+}
+
+TEST_CASE("PortableBoltzmannPolicy: Eq. 6 with the portable exp, the same draw rule") {
+  // P = 1/6, 2/6, 3/6 as in the hand-computed case; the draw rule replayed on a copy of the engine.
+  const ActionValues<3> q(0.0, 0.5 * std::log(2.0), 0.5 * std::log(3.0));
+  const embevo::PortableBoltzmannPolicy policy(0.5);
+  const auto p = policy.probabilities(q);
+  CHECK(p[0] == Approx(1.0 / 6.0).epsilon(1e-12));
+  CHECK(p[2] == Approx(3.0 / 6.0).epsilon(1e-12));
+  Rng rng(1401);
+  for (int i = 0; i < 2000; ++i) {
+    Rng copy = rng;
+    const double u = embevo::uniform01(copy);
+    const int a = policy.select(q, rng);
+    REQUIRE(rng == copy);
+    if (std::abs(u - 1.0 / 6.0) < 1e-12 || std::abs(u - 0.5) < 1e-12) continue;
+    REQUIRE(a == (u < 1.0 / 6.0 ? 0 : (u < 0.5 ? 1 : 2)));
+  }
+  static_assert(embevo::ActionPolicy<embevo::PortableBoltzmannPolicy, 7>);
+  static_assert(embevo::MaskedActionPolicy<embevo::PortableBoltzmannPolicy, 7>);
+  static_assert(embevo::PolicyWithProbabilities<embevo::PortableBoltzmannPolicy, 7>);
+  static_assert(embevo::PolicyWithProbabilities<GreedyPolicy, 3>);
 }

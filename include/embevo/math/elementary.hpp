@@ -407,13 +407,18 @@ struct Reduced {
   const double kd = static_cast<double>(k);
   const double numerator = (small - (kd * bh) * 0.0625) - (kd * bl) * 0.0625;
   const double denominator = big + c * small;
-  const double u = numerator / denominator;
-  // The division's rounding error, exactly: u_lo = (numerator - u denominator) / denominator, with the product exact.
+  // u = numerator / denominator as a double-double from one division: u = numerator * (1 / denominator), then its
+  // error u_lo = (numerator - u denominator) / denominator, with the product exact and the quotient approximated by
+  // the same reciprocal (u_lo is a correction of relative size 2^-52; its own error is far below an ulp of u).
+  const double inverse = 1.0 / denominator;
+  const double u_approx = numerator * inverse;
+  // Below 2^-900 the product's error term would underflow; there u is the correctly rounded quotient instead.
+  const bool tiny = abs(u_approx) < 0x1.0p-900;
+  const double u = tiny ? numerator / denominator : u_approx;
   double product = 0.0;
   double product_error = 0.0;
   two_product(u, denominator, product, product_error);
-  // Below 2^-900 the product's error term would underflow; there atan u = u anyway, correctly rounded by itself.
-  const double u_lo = abs(u) < 0x1.0p-900 ? 0.0 : ((numerator - product) - product_error) / denominator;
+  const double u_lo = tiny ? 0.0 : ((numerator - product) - product_error) * inverse;
   const double z = u * u;
   // atan u = u + u z P(z), P = -1/3 + z/5 - z^2/7 + ... to z^6/15 (|u| < 1/16: the omitted u^17/17 < 2^-68 u).
   const double p = -0x1.5555555555555p-2 +

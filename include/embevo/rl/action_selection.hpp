@@ -1,13 +1,17 @@
 // Action selection for the Sarsa learning modules (Elfwing et al. 2011, Section 2.3.1):
 //  - Boltzmann softmax, Eq. 6: P(a|s) = exp(Q(s,a)/τ) / Σ_b exp(Q(s,b)/τ), evaluated as exp((Q(s,a) − max_b Q)/τ)
-//    so that no exponent is positive (no overflow); greedy when τ < 0.001 (Section 3.5).
+//    so that no exponent is positive (no overflow; a spread of Q beyond DBL_MAX is halved first); greedy when
+//    τ < 0.001 (Section 3.5). The exponential comes from a MathBackend: BoltzmannPolicy uses DefaultMath,
+//    PortableBoltzmannPolicy embevo::math's portable exp (the same bits on every platform, docs/math.md).
 //  - greedy, argmax_a Q(s,a), with exact ties broken uniformly at random: with Θ = 0 a greedy agent picks at
 //    random among the untried actions (Section 4.4).
 //  - ε-greedy (Section 2.3.1), for comparison: a uniformly random action with probability ε, else greedy.
 // Every policy draws only through embevo::uniform01 / embevo::uniform_below, in a documented order, so a seed
-// reproduces the choices exactly (docs/action_selection.md). Nothing here allocates.
+// reproduces the choices exactly (docs/action_selection.md). Every policy also returns the distribution its select
+// samples (probabilities(q[, allowed]); action_probabilities). Nothing here allocates.
 #pragma once
 
+#include <embevo/math/backend.hpp>
 #include <embevo/random/distributions.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
@@ -18,6 +22,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 namespace embevo {
@@ -71,6 +76,16 @@ template <int N>
     if (!std::isfinite(q[a])) return false;
   }
   return true;
+}
+
+// (q_a − q_max) / τ, the exponent of Eq. 6's weight relative to the maximum (<= 0). When the spread of Q exceeds
+// DBL_MAX the difference overflows to −inf; halving both terms and τ then gives the same quotient without overflow
+// (halving is exact above the subnormals), so only that rare case takes the second formula and every other result
+// keeps its bits.
+[[nodiscard]] inline double softmax_exponent(double q_a, double q_max, double tau) noexcept {
+  const double difference = q_a - q_max;
+  if (difference == -std::numeric_limits<double>::infinity()) return (0.5 * q_a - 0.5 * q_max) / (0.5 * tau);
+  return difference / tau;
 }
 
 }  // namespace detail
@@ -134,16 +149,48 @@ template <int N, RandomEngine64 G>
   }
 }
 
-// Eq. 6 for every action, for tests and analysis (select() does not call it). tau > 0.
+// The distribution greedy_action samples: 1/count on each of the `count` allowed maxima, 0 elsewhere.
 template <int N>
   requires(N > 0)
-[[nodiscard]] ActionValues<N> softmax_probabilities(const ActionValues<N>& q, double tau) noexcept {
-  assert(tau > 0.0 && "softmax_probabilities: tau must be positive");
+[[nodiscard]] ActionValues<N> greedy_probabilities(const ActionValues<N>& q, ActionMask allowed = all_actions) noexcept {
+  assert(detail::all_finite(q) && "greedy_probabilities: non-finite Q-value");
+  assert(existing_actions<N>(allowed) != 0 && "greedy_probabilities: no action allowed");
+  int best_index = -1;
+  for (int a = 0; a < N; ++a) {
+    if (allowed_action(allowed, a) && (best_index < 0 || q[a] > q[best_index])) best_index = a;
+  }
+  ActionValues<N> p = ActionValues<N>::Zero();
+  int count = 0;
+  for (int a = 0; a < N; ++a) {
+    if (allowed_action(allowed, a) && q[a] == q[best_index]) {
+      p[a] = 1.0;
+      ++count;
+    }
+  }
+  return p / static_cast<double>(count);
+}
+
+// Eq. 6 over the allowed actions, as BasicBoltzmannPolicy<Math>::select samples it: greedy_probabilities when
+// tau < greedy_threshold (Section 3.5), else w_a / Σ_b w_b with the weights of select (w = 0 for the actions not
+// allowed). tau >= 0, greedy_threshold > 0.
+template <class Math = DefaultMath, int N>
+  requires(N > 0 && MathBackend<Math>)
+[[nodiscard]] ActionValues<N> softmax_probabilities(const ActionValues<N>& q, double tau,
+                                                    double greedy_threshold = kDefaultGreedyThreshold,
+                                                    ActionMask allowed = all_actions) noexcept {
+  assert(tau >= 0.0 && greedy_threshold > 0.0 && "softmax_probabilities: tau >= 0 and greedy_threshold > 0");
   assert(detail::all_finite(q) && "softmax_probabilities: non-finite Q-value");
-  const double q_max = q.maxCoeff();
+  assert(existing_actions<N>(allowed) != 0 && "softmax_probabilities: no action allowed");
+  if (tau < greedy_threshold) return greedy_probabilities(q, allowed);
+  int arg_max = -1;
+  for (int a = 0; a < N; ++a) {
+    if (allowed_action(allowed, a) && (arg_max < 0 || q[a] > q[arg_max])) arg_max = a;
+  }
   ActionValues<N> weight;
-  for (int a = 0; a < N; ++a) weight[a] = std::exp((q[a] - q_max) / tau);  // the maximum has weight 1
-  return weight / weight.sum();
+  for (int a = 0; a < N; ++a) {
+    weight[a] = allowed_action(allowed, a) ? Math::exp(detail::softmax_exponent(q[a], q[arg_max], tau)) : 0.0;
+  }
+  return weight / weight.sum();  // the maximum has weight 1
 }
 
 // Always the greedy action (random among exact ties, see greedy_action).
@@ -158,19 +205,31 @@ struct GreedyPolicy {
   [[nodiscard]] int select(const ActionValues<N>& q, G& rng, ActionMask allowed) const noexcept {
     return greedy_action(q, rng, allowed);
   }
+  // The distribution select samples (uniform over the allowed maxima).
+  template <int N>
+    requires(N > 0)
+  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q, ActionMask allowed = all_actions) const noexcept {
+    return greedy_probabilities(q, allowed);
+  }
 };
 
 // Softmax action selection with temperature τ (Eq. 6); greedy when τ < greedy_threshold (Section 3.5).
 // Draw rule for softmax: one u = uniform01(rng); with the unnormalized weights w_a = exp((q_a − max q)/τ) and
 // W = w_0 + ... + w_{N-1} (summed in index order), the action is the lowest a with u·W < w_0 + ... + w_a.
-// In the greedy regime the draw rule is greedy_action's.
-class BoltzmannPolicy {
+// In the greedy regime the draw rule is greedy_action's. Math supplies exp (BoltzmannPolicy: DefaultMath, the C
+// library's until the survival task moves; PortableBoltzmannPolicy: embevo::math, whose weights are computed in
+// one loop that the compiler may vectorize, docs/math.md).
+template <class Math>
+  requires MathBackend<Math>
+class BasicBoltzmannPolicy {
  public:
-  BoltzmannPolicy() noexcept = default;  // τ = 1, threshold 0.001
+  using math_backend = Math;
+
+  BasicBoltzmannPolicy() noexcept = default;  // τ = 1, threshold 0.001
 
   // tau: the temperature, >= 0 (the evolution enforces only the lower limit 0, Section 3.5).
   // greedy_threshold: τ below it means greedy selection; > 0, so τ = 0 is always greedy.
-  explicit BoltzmannPolicy(double tau, double greedy_threshold = kDefaultGreedyThreshold) {
+  explicit BasicBoltzmannPolicy(double tau, double greedy_threshold = kDefaultGreedyThreshold) {
     set_greedy_threshold(greedy_threshold);
     set_tau(tau);
   }
@@ -204,20 +263,18 @@ class BoltzmannPolicy {
     }
     const double q_max = q[arg_max];
     ActionValues<N> weight;
-    double total = 0.0;  // accumulated in the order of the search below, so that u·W < W = the last cumulative
-    for (int a = 0; a < N; ++a) {
-      // exp(0) = 1 exactly (C Annex F): the maximum's weight, and that of any action tied with it, needs no call.
-      const double exponent = (q[a] - q_max) / tau_;
-      weight[a] = exponent == 0.0 ? 1.0 : std::exp(exponent);
-      total += weight[a];
+    if constexpr (Math::portable) {
+      // exp(0) = 1 exactly here too; one call per action, in a loop without branches (vectorizable).
+      for (int a = 0; a < N; ++a) weight[a] = detail::softmax_exponent(q[a], q_max, tau_);
+      for (int a = 0; a < N; ++a) weight[a] = Math::exp(weight[a]);
+    } else {
+      for (int a = 0; a < N; ++a) {
+        // exp(0) = 1 exactly (C Annex F): the maximum's weight, and that of any action tied with it, needs no call.
+        const double exponent = detail::softmax_exponent(q[a], q_max, tau_);
+        weight[a] = exponent == 0.0 ? 1.0 : Math::exp(exponent);
+      }
     }
-    const double target = uniform01(rng) * total;
-    double cumulative = 0.0;
-    for (int a = 0; a < N; ++a) {
-      cumulative += weight[a];
-      if (target < cumulative) return a;  // never an action of weight 0: its cumulative equals the previous one
-    }
-    return arg_max;  // not reached (u < 1 gives u·W < W); a safe answer all the same
+    return sample(weight, uniform01(rng), arg_max);
   }
 
   // Eq. 6 over the allowed actions only (the others have probability 0), with the same draw rule; greedy among
@@ -234,25 +291,43 @@ class BoltzmannPolicy {
     }
     const double q_max = q[arg_max];
     ActionValues<N> weight;
-    double total = 0.0;
     for (int a = 0; a < N; ++a) {
-      const double exponent = (q[a] - q_max) / tau_;
-      weight[a] = !allowed_action(allowed, a) ? 0.0 : exponent == 0.0 ? 1.0 : std::exp(exponent);
-      total += weight[a];
+      const double exponent = detail::softmax_exponent(q[a], q_max, tau_);
+      weight[a] = !allowed_action(allowed, a) ? 0.0 : exponent == 0.0 ? 1.0 : Math::exp(exponent);
     }
-    const double target = uniform01(rng) * total;
-    double cumulative = 0.0;
-    for (int a = 0; a < N; ++a) {
-      cumulative += weight[a];
-      if (target < cumulative) return a;
-    }
-    return arg_max;
+    return sample(weight, uniform01(rng), arg_max);
+  }
+
+  // The distribution select samples: softmax_probabilities<Math>(q, tau, greedy_threshold, allowed).
+  template <int N>
+    requires(N > 0)
+  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q, ActionMask allowed = all_actions) const noexcept {
+    return softmax_probabilities<Math>(q, tau_, greedy_threshold_, allowed);
   }
 
  private:
+  // The lowest a with u·W < w_0 + ... + w_a, W accumulated in the same order, so that u·W < W = the last cumulative.
+  template <int N>
+  [[nodiscard]] static int sample(const ActionValues<N>& weight, double u, int arg_max) noexcept {
+    double total = 0.0;
+    for (int a = 0; a < N; ++a) total += weight[a];
+    const double target = u * total;
+    double cumulative = 0.0;
+    for (int a = 0; a < N; ++a) {
+      cumulative += weight[a];
+      if (target < cumulative) return a;  // never an action of weight 0: its cumulative equals the previous one
+    }
+    return arg_max;  // not reached (u < 1 gives u·W < W); a safe answer all the same
+  }
+
   double tau_ = 1.0;
   double greedy_threshold_ = kDefaultGreedyThreshold;
 };
+
+// The paper's softmax policy with DefaultMath's exp (today the C library's: the survival task's outputs).
+using BoltzmannPolicy = BasicBoltzmannPolicy<DefaultMath>;
+// The same with embevo::math's exp: the same choices on every platform and compiler.
+using PortableBoltzmannPolicy = BasicBoltzmannPolicy<PortableMath>;
 
 // ε-greedy (Section 2.3.1). Draw rule: one u = uniform01(rng); if u < ε the action is uniform_below(rng, N)
 // (any action, the greedy one included), else greedy_action's rule follows.
@@ -294,8 +369,38 @@ class EpsilonGreedyPolicy {
     return greedy_action(q, rng, allowed);
   }
 
+  // The distribution select samples: ε / |allowed| on every allowed action, plus (1 − ε) greedy_probabilities.
+  template <int N>
+    requires(N > 0)
+  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q, ActionMask allowed = all_actions) const noexcept {
+    const ActionMask existing = existing_actions<N>(allowed);
+    assert(existing != 0 && "EpsilonGreedyPolicy::probabilities: no action allowed");
+    const double uniform = epsilon_ / static_cast<double>(std::popcount(existing));
+    ActionValues<N> p = (1.0 - epsilon_) * greedy_probabilities(q, allowed);
+    for (int a = 0; a < N; ++a) {
+      if (allowed_action(existing, a)) p[a] += uniform;
+    }
+    return p;
+  }
+
  private:
   double epsilon_ = 0.0;
 };
+
+// A policy that can state the distribution its select samples, for the allowed actions.
+template <class P, int N>
+concept PolicyWithProbabilities = ActionPolicy<P, N> && requires(const P& policy, const ActionValues<N>& q,
+                                                                 ActionMask allowed) {
+  { policy.probabilities(q, allowed) } -> std::convertible_to<ActionValues<N>>;
+};
+
+// P(select returns a) for every action a: the distribution that policy.select(q, rng) (or, with a mask,
+// select(q, rng, allowed)) samples.
+template <int N, class P>
+  requires(N > 0 && PolicyWithProbabilities<P, N>)
+[[nodiscard]] ActionValues<N> action_probabilities(const P& policy, const ActionValues<N>& q,
+                                                   ActionMask allowed = all_actions) noexcept {
+  return policy.probabilities(q, allowed);
+}
 
 }  // namespace embevo
