@@ -64,8 +64,10 @@ class DenseSarsa {
   using Features = embevo::ActiveFeatures<T>;
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, A>;
 
-  DenseSarsa(int n, TraceKind kind, Policy policy, LearningRates rates)
-      : theta(Matrix::Zero(n, A)), e(Matrix::Zero(n, A)), kind_(kind), policy_(policy), rates_(rates) {}
+  // cutoff: the opt-in trace cutoff, applied right after the decay of line 8 (0: Algorithm 3 as printed).
+  DenseSarsa(int n, TraceKind kind, Policy policy, LearningRates rates, double cutoff = 0.0)
+      : theta(Matrix::Zero(n, A)), e(Matrix::Zero(n, A)), kind_(kind), policy_(policy), rates_(rates),
+        cutoff_(cutoff) {}
 
   template <class G>
   int begin_step(bool reinitialize, const Features& current, double phi, G& rng) {
@@ -76,7 +78,10 @@ class DenseSarsa {
       a_ = policy_.select(q(s_), rng);
     }
     for (int i = 0; i < e.rows(); ++i)
-      for (int b = 0; b < A; ++b) e(i, b) = rates_.gamma * rates_.lambda * e(i, b);
+      for (int b = 0; b < A; ++b) {
+        e(i, b) = rates_.gamma * rates_.lambda * e(i, b);
+        if (std::abs(e(i, b)) < cutoff_) e(i, b) = 0.0;
+      }
     for (const int i : s_) {
       if (kind_ == TraceKind::accumulating) {
         e(i, a_) += 1.0;
@@ -122,6 +127,7 @@ class DenseSarsa {
   TraceKind kind_;
   Policy policy_;
   LearningRates rates_;
+  double cutoff_;
   Features s_{};
   double phi_ = 0.0;
   int a_ = 0;
@@ -422,8 +428,15 @@ TEST_CASE("invalid configuration is rejected with a message naming the parameter
   CHECK_THROWS_WITH(Learner(-5), Catch::Contains("num_features"));
   CHECK_THROWS_WITH(Learner(4, static_cast<TraceKind>(7)), Catch::Contains("kind"));
   Learner learner(4);
-  CHECK_THROWS_WITH(learner.set_rates({1.5, 0.5, 0.5}), Catch::Contains("alpha"));
   CHECK_THROWS_WITH(learner.set_rates({-0.1, 0.5, 0.5}), Catch::Contains("alpha"));
+  CHECK_THROWS_WITH(learner.set_rates({std::numeric_limits<double>::infinity(), 0.5, 0.5}), Catch::Contains("alpha"));
+  CHECK_THROWS_WITH(learner.set_rates({nan, 0.5, 0.5}), Catch::Contains("alpha"));
+  // alpha > 1 is a valid step size (the step is alpha delta e / N_t); the paper's bound belongs to the genotype.
+  learner.set_rates({1.5, 0.5, 0.5});
+  CHECK(learner.rates().alpha == 1.5);
+  CHECK_THROWS_WITH(learner.set_trace_cutoff(-1e-3), Catch::Contains("cutoff"));
+  CHECK_THROWS_WITH(learner.set_trace_cutoff(nan), Catch::Contains("cutoff"));
+  CHECK(learner.trace_cutoff() == 0.0);  // off by default
   CHECK_THROWS_WITH(learner.set_rates({0.1, nan, 0.5}), Catch::Contains("gamma"));
   CHECK_THROWS_WITH(learner.set_rates({0.1, 1.01, 0.5}), Catch::Contains("gamma"));
   CHECK_THROWS_WITH(learner.set_rates({0.1, 0.5, -0.5}), Catch::Contains("lambda"));
@@ -466,11 +479,12 @@ TEST_CASE("sparse traces equal a dense implementation of Algorithm 3 (random seq
     return f;
   };
 
-  auto run = [&](auto policy, TraceKind kind, const LearningRates& rates, std::uint64_t seed) {
+  auto run = [&](auto policy, TraceKind kind, const LearningRates& rates, std::uint64_t seed, double cutoff = 0.0) {
     using Policy = decltype(policy);
     SarsaLambda<kActions, kTilings, Policy> sparse(kFeatures, kind, policy);
     sparse.set_rates(rates);
-    DenseSarsa<kActions, kTilings, Policy> dense(kFeatures, kind, policy, rates);
+    sparse.set_trace_cutoff(cutoff);
+    DenseSarsa<kActions, kTilings, Policy> dense(kFeatures, kind, policy, rates, cutoff);
     Rng env(seed);
     Rng rng_sparse(seed + 1);
     Rng rng_dense(seed + 1);
@@ -481,7 +495,7 @@ TEST_CASE("sparse traces equal a dense implementation of Algorithm 3 (random seq
       const bool reinit = need_reinit || embevo::bernoulli(env, 0.05);
       if (reinit) current = random_state(env);
       const double phi = embevo::uniform_real(env, -1.0, 1.0);
-      const int a_sparse = sparse.begin_step(reinit, current, phi, rng_sparse);
+      const int a_sparse = reinit ? sparse.restart(current, phi, rng_sparse) : sparse.continue_step();
       const int a_dense = dense.begin_step(reinit, current, phi, rng_dense);
       REQUIRE(a_sparse == a_dense);
       worst = std::max(worst, max_abs_difference(sparse, dense));
@@ -512,6 +526,9 @@ TEST_CASE("sparse traces equal a dense implementation of Algorithm 3 (random seq
       CAPTURE(static_cast<int>(kind), rates.alpha, rates.gamma, rates.lambda);
       CHECK(run(embevo::BoltzmannPolicy(0.2), kind, rates, seed++) <= 1e-12);
       CHECK(run(embevo::GreedyPolicy{}, kind, rates, seed++) <= 1e-12);
+      // The opt-in cutoff, against the dense reference that applies it after line 8.
+      CHECK(run(embevo::BoltzmannPolicy(0.2), kind, rates, seed++, 0.05) <= 1e-12);
+      CHECK(run(embevo::GreedyPolicy{}, kind, rates, seed++, 0.3) <= 1e-12);
     }
   }
 }
@@ -734,4 +751,102 @@ TEST_CASE("no Eigen assertion failed in this executable (eigen_assert counts ins
   // Declared last: Catch2 runs test cases in declaration order by default. The probe test above contributes
   // exactly one (the deliberate allocation).
   CHECK(rl_allocation_probe::eigen_assert_failures == 1);
+}
+
+TEST_CASE("restart and continue_step are Algorithm 3's two branches of line 2; begin_step wraps them") {
+  // Two learners fed the same random sequence, one through restart/continue_step, one through begin_step: the same
+  // actions, Θ and e after every call (bit for bit), for every trace kind.
+  using F = embevo::ActiveFeatures<2>;
+  for (const TraceKind kind : {TraceKind::replacing_with_clearing, TraceKind::replacing, TraceKind::accumulating}) {
+    SarsaLambda<3, 2> split(8, kind, embevo::BoltzmannPolicy(0.3));
+    SarsaLambda<3, 2> wrapped(8, kind, embevo::BoltzmannPolicy(0.3));
+    split.set_rates({0.3, 0.9, 0.8});
+    wrapped.set_rates({0.3, 0.9, 0.8});
+    Rng env(77);
+    Rng rng_a(78);
+    Rng rng_b(78);
+    auto state = [&] { return features<2>({static_cast<int>(embevo::uniform_below(env, 4)),
+                                           4 + static_cast<int>(embevo::uniform_below(env, 4))}); };
+    for (int t = 0; t < 500; ++t) {
+      const bool reinit = t == 0 || embevo::bernoulli(env, 0.1);
+      const F s = state();
+      const double phi = embevo::uniform_real(env, -1.0, 1.0);
+      const int a = reinit ? split.restart(s, phi, rng_a) : split.continue_step();
+      REQUIRE(wrapped.begin_step(reinit, s, phi, rng_b) == a);
+      REQUIRE(split.traces() == wrapped.traces());
+      const F next = state();
+      const double reward = embevo::uniform01(env);
+      split.end_step(reward, next, 0.0, rng_a);
+      wrapped.end_step(reward, next, 0.0, rng_b);
+      REQUIRE(split.action() == wrapped.action());
+      REQUIRE(split.weights() == wrapped.weights());
+      REQUIRE(split.traces() == wrapped.traces());
+    }
+  }
+}
+
+TEST_CASE("fused update and decay: trace() is e of Algorithm 3 after end_step and after continue_step") {
+  // 2 features, N_t = 1, 2 actions; alpha = 0.5, gamma = 0.8, lambda = 0.5 (gamma lambda = 0.4). Scripted actions.
+  // restart({0}): a = 0, e(0,0) = 1. end_step(r = 1, s' = {1}, a' = 1): delta = 1 - 0 + 0.8 * 0 = 1,
+  //   Θ(0,0) = 0.5; e is still e(0,0) = 1 (line 8 of the next step has not run) although the fused pass has
+  //   computed 0.4 for it.
+  // continue_step: e(0,0) = 0.4 (line 8), e(1,1) = 1 (line 10).
+  // end_step(r = 0, s' = {0}, a' = 0): delta = 0 - Θ(1,1) + 0.8 Θ(0,0) = 0.4; Θ(0,0) += 0.5 * 0.4 * 0.4 = 0.58,
+  //   Θ(1,1) += 0.5 * 0.4 * 1 = 0.2. e unchanged: 0.4 and 1.
+  // restart({1}) instead of continuing: e = 0 except the new e(1, a) = 1; the pending decayed values are gone.
+  SarsaLambda<2, 1, ScriptedPolicy> learner(2, TraceKind::replacing_with_clearing, ScriptedPolicy{{0, 1, 0, 1}, 0, {}});
+  learner.set_rates({0.5, 0.8, 0.5});
+  Rng rng(1);
+  CHECK(learner.restart(features<1>({0}), 0.0, rng) == 0);
+  learner.end_step(1.0, features<1>({1}), 0.0, rng);
+  CHECK(learner.theta(0, 0) == 0.5);
+  CHECK(learner.trace(0, 0) == 1.0);
+  CHECK(learner.traces()(0, 0) == 1.0);
+  CHECK(learner.continue_step() == 1);
+  CHECK(learner.trace(0, 0) == Approx(0.4).margin(kExact));
+  CHECK(learner.trace(1, 1) == 1.0);
+  CHECK(learner.trace(1, 0) == 0.0);
+  learner.end_step(0.0, features<1>({0}), 0.0, rng);
+  CHECK(learner.theta(0, 0) == Approx(0.58).margin(kExact));
+  CHECK(learner.theta(1, 1) == Approx(0.2).margin(kExact));
+  CHECK(learner.trace(0, 0) == Approx(0.4).margin(kExact));
+  CHECK(learner.trace(1, 1) == 1.0);
+  CHECK(learner.restart(features<1>({1}), 0.0, rng) == 1);
+  CHECK(learner.trace(0, 0) == 0.0);
+  CHECK(learner.trace(1, 1) == 1.0);
+  CHECK(learner.active_trace_rows() == 1);
+}
+
+TEST_CASE("trace cutoff: a trace below the threshold after line 8 is dropped, with its row") {
+  // N_t = 1, gamma = 1, lambda = 0.5, cutoff 0.2. Feature 0 visited once, then features 1 and 2 alternate. Row 0
+  // holds 1, then 0.5, 0.25 after two decays, and 0.125 < 0.2 after the third, which drops it: from then on the
+  // list holds rows 1 and 2 only. Θ(0, a0) stops changing at the same step (its e is 0).
+  using Learner = SarsaLambda<2, 1, embevo::GreedyPolicy>;
+  Learner learner(3);
+  learner.set_rates({0.1, 1.0, 0.5});
+  learner.set_trace_cutoff(0.2);
+  Rng rng(5);
+  const int a0 = learner.restart(features<1>({0}), 0.0, rng);
+  const double expected[] = {0.5, 0.25, 0.0, 0.0};
+  double theta_before = 0.0;
+  for (int decay = 1; decay <= 4; ++decay) {
+    learner.end_step(1.0, features<1>({1 + decay % 2}), 0.0, rng);
+    if (decay == 4) theta_before = learner.theta(0, a0);
+    learner.continue_step();
+    CHECK(learner.trace(0, a0) == expected[decay - 1]);
+    CHECK(learner.active_trace_rows() == (decay < 3 ? 1 + std::min(decay, 2) : 2));
+  }
+  learner.end_step(1.0, features<1>({1}), 0.0, rng);
+  CHECK(learner.theta(0, a0) == theta_before);
+  // cutoff 0 (the default) is Algorithm 3: the same sequence keeps row 0 (0.5^4 = 0.0625 > 0).
+  Learner exact(3);
+  exact.set_rates({0.1, 1.0, 0.5});
+  Rng rng2(5);
+  exact.restart(features<1>({0}), 0.0, rng2);
+  for (int decay = 1; decay <= 4; ++decay) {
+    exact.end_step(1.0, features<1>({1 + decay % 2}), 0.0, rng2);
+    exact.continue_step();
+  }
+  CHECK(exact.trace(0, a0) == 0.0625);
+  CHECK(exact.active_trace_rows() == 3);
 }

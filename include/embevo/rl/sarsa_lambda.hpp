@@ -2,10 +2,12 @@
 // Algorithm 3 of Elfwing et al. 2011 (Appendix C), with Eqs. 4, 5 and 8 (Sections 2.3.1 and 2.3.2).
 //
 // Algorithm 3 runs once per time step, executing the action in its middle (line 14). Here that call is split at
-// line 14 so the caller can run the environment in between:
-//   begin_step()  lines 2-13: re-initialization on a module switch, trace decay and replacement; returns a;
-//   (caller)      line 14:    execute a, observe r and s';
-//   end_step()    lines 15-23: TD error with shaping, next action, Θ update.
+// line 14 so the caller can run the environment in between, and its first half by the test of line 2:
+//   restart(s, Φ(s), rng)  lines 2-7 (m ≠ m_old: e ← 0, observe s, select a) then 8-13; returns a;
+//   continue_step()        lines 8-13 (m = m_old: trace decay and replacement for the pending a); returns a;
+//   (caller)               line 14:    execute a, observe r and s';
+//   end_step()             lines 15-23: TD error with shaping, next action, Θ update.
+// (begin_step(reinitialize, s, Φ(s), rng) is the former single entry point, kept as a wrapper of the two.)
 // Φ(s) is passed in by the caller (the potential of the module's shaping reward function, Eq. 9) and stored,
 // so the Φ(s') given to end_step is the Φ(s) of the next step's line 15.
 //
@@ -14,6 +16,15 @@
 // exactly what the dense algorithm computes (rows with e = 0 would receive Θ += αδ·0/N_t = Θ). With the
 // paper's replacing traces with clearing a row has at most one non-zero trace, so the list stores
 // (feature, action, e) triples and no trace matrix exists; the other kinds keep a dense e and list rows.
+//
+// Fused loops (replacing traces with clearing): lines 21-23 of one step and line 8 of the next run in one pass over
+// the list in end_step, Θ(i,a) += (αδ/N_t) e and e' = γλ e, with e' written to a second value array, so that e itself
+// stays readable (trace() is e as Algorithm 3 has it after line 23) until the next step makes e' current. Θ and e
+// are bit for bit those of the two separate passes. A restart clears e' with e (line 3), so nothing is lost.
+//
+// Trace cutoff (opt-in, off by default, never used by the paper's presets): after line 8 a trace below the
+// threshold is set to 0 and its row leaves the list, as RLLib and tiles3-era code do; a speed/accuracy trade-off
+// (docs/sarsa_lambda.md shows its effect on Mountain Car).
 #pragma once
 
 #include <embevo/features/feature_state.hpp>
@@ -22,6 +33,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
@@ -47,7 +59,9 @@ enum class StepDivisor {
   active_features,  // |I_s| of line 15's state
 };
 
-// The metaparameters the update uses (Section 2.3.3; τ belongs to the policy). Each in [0, 1].
+// The metaparameters the update uses (Section 2.3.3; τ belongs to the policy). α >= 0 and finite (the paper's
+// genotype bounds it by 1, Section 3.5; the step is αδe/N_t, so α up to N_t moves Q by up to the whole TD error);
+// γ and λ in [0, 1].
 struct LearningRates {
   double alpha;   // learning rate α (line 23)
   double gamma;   // discount factor γ (lines 8 and 20)
@@ -74,6 +88,9 @@ class SarsaLambda {
         trace_(Matrix::Zero(kind == TraceKind::replacing_with_clearing ? 0 : num_features_, NumActions)),
         active_(static_cast<std::size_t>(num_features_), TraceEntry{}),
         position_(static_cast<std::size_t>(num_features_), -1),
+        values_{std::vector<double>(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0),
+                std::vector<double>(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0)},
+        dropped_(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0),
         kind_(kind),
         policy_(std::move(policy)) {
     if (kind != TraceKind::replacing_with_clearing && kind != TraceKind::replacing &&
@@ -82,9 +99,11 @@ class SarsaLambda {
     }
   }
 
-  // α, γ, λ each in [0, 1] (Section 2.3.3).
+  // α >= 0 and finite; γ, λ in [0, 1] (Section 2.3.3). Throws std::invalid_argument naming the rate.
   void set_rates(const LearningRates& rates) {
-    check_unit_interval(rates.alpha, "SarsaLambda: alpha must be in [0, 1]");
+    if (!(std::isfinite(rates.alpha) && rates.alpha >= 0.0)) {
+      throw std::invalid_argument("SarsaLambda: alpha must be a finite number >= 0");
+    }
     check_unit_interval(rates.gamma, "SarsaLambda: gamma must be in [0, 1]");
     check_unit_interval(rates.lambda, "SarsaLambda: lambda must be in [0, 1]");
     rates_ = rates;
@@ -100,6 +119,18 @@ class SarsaLambda {
     divisor_ = divisor;
   }
   [[nodiscard]] StepDivisor step_divisor() const noexcept { return divisor_; }
+
+  // Opt-in trace cutoff: after the decay of line 8 every trace e with |e| < cutoff is set to 0 (its row leaves the
+  // list when all its traces are 0). cutoff = 0 (the default, and the paper's) keeps Algorithm 3 exact; > 0 trades
+  // accuracy for speed when γλ is close to 1 and the list would otherwise hold every feature visited since the last
+  // restart. Finite and >= 0, else std::invalid_argument. Takes effect from the next decay.
+  void set_trace_cutoff(double cutoff) {
+    if (!(std::isfinite(cutoff) && cutoff >= 0.0)) {
+      throw std::invalid_argument("SarsaLambda: trace cutoff must be a finite number >= 0");
+    }
+    cutoff_ = cutoff;
+  }
+  [[nodiscard]] double trace_cutoff() const noexcept { return cutoff_; }
 
   // Restricts the actions that lines 7 and 19 may select from the next selection on (bit a: action a), until
   // changed; all_actions (the default) restores the plain policy. At least one existing action must be allowed,
@@ -120,37 +151,56 @@ class SarsaLambda {
   [[nodiscard]] Policy& policy() noexcept { return policy_; }
   [[nodiscard]] const Policy& policy() const noexcept { return policy_; }
 
-  // Θ ← 0 (the start of a generation, Algorithm 1 line 3; Section 3.3) and e ← 0. The next step must
-  // re-initialize (begin_step(true, ...)).
+  // Θ ← 0 (the start of a generation, Algorithm 1 line 3; Section 3.3) and e ← 0. The next step must be a
+  // restart.
   void reset_weights() noexcept {
     theta_.setZero();
     clear_traces();
     phase_ = Phase::no_state;
   }
 
-  // Lines 2-13. `reinitialize` is the test m ≠ m_old of line 2 (true on the first step of a time-sharing and
-  // whenever this module was not the one selected in the previous step). Then `current` and `phi_current`
-  // (Φ(s)) are the observed state of lines 4-5, otherwise they are ignored and the s' of the previous
-  // end_step is used. Returns the action a that the caller executes (line 14).
+  // Lines 2-13 when the module was not the one running in the previous step (m ≠ m_old: the first step of a
+  // time-sharing, after a module switch, the first step of an episode): e ← 0 (line 3), observe s = `current` and
+  // its potential Φ(s) = `phi_current` (lines 4-5), select a from Q_s (lines 6-7), then lines 8-13. Returns a, which
+  // the caller executes (line 14).
+  template <RandomEngine64 G>
+  int restart(const Features& current, double phi_current, G& rng) noexcept {
+    assert(rates_set_ && "SarsaLambda: set_rates before the first step");
+    assert(phase_ != Phase::awaiting_end && "SarsaLambda: a step began twice without end_step");
+    assert(valid(current) && std::isfinite(phi_current));
+    clear_traces();                                     // line 3: e ← 0
+    features_ = current;                                // lines 4-5: s, I_s
+    phi_ = phi_current;
+    const QVector q = q_values(features_);              // line 6: Q_s
+    action_ = select_action(q, rng);                    // line 7: a from the policy
+    assert(action_ >= 0 && action_ < NumActions);
+    // Line 8 on e = 0 changes nothing.
+    set_traces();                                       // lines 9-13
+    phase_ = Phase::awaiting_end;
+    return action_;                                     // line 14: the caller executes a
+  }
+
+  // Lines 8-13 when the same module continues (m = m_old): the s and a of the previous end_step (lines 16-19) are
+  // used, so nothing is observed or drawn. Returns a (line 14). Only after an end_step.
+  int continue_step() noexcept {
+    assert(phase_ == Phase::awaiting_begin &&
+           "SarsaLambda: continue_step only after end_step (the first step, and the first after end_episode or "
+           "reset_weights, is a restart)");
+    if (decayed_ahead_) {
+      take_decayed_traces();                            // line 8, already computed in end_step's fused pass
+    } else {
+      decay_traces(rates_.gamma * rates_.lambda);       // line 8: e ← γλe
+    }
+    set_traces();                                       // lines 9-13
+    phase_ = Phase::awaiting_end;
+    return action_;                                     // line 14
+  }
+
+  // Lines 2-13 as one call: restart(current, phi_current, rng) if `reinitialize` (the test m ≠ m_old of line 2),
+  // else continue_step() and `current`, `phi_current` are ignored. Deprecated: call restart or continue_step.
   template <RandomEngine64 G>
   int begin_step(bool reinitialize, const Features& current, double phi_current, G& rng) noexcept {
-    assert(rates_set_ && "SarsaLambda: set_rates before the first step");
-    assert(phase_ != Phase::awaiting_end && "SarsaLambda: begin_step called twice without end_step");
-    assert((reinitialize || phase_ == Phase::awaiting_begin) &&
-           "SarsaLambda: the first step (and the first after end_episode/reset_weights) must reinitialize");
-    if (reinitialize) {                                   // line 2: m ≠ m_old
-      assert(valid(current) && std::isfinite(phi_current));
-      clear_traces();                                     // line 3: e ← 0
-      features_ = current;                                // lines 4-5: s, I_s
-      phi_ = phi_current;
-      const QVector q = q_values(features_);              // line 6: Q_s
-      action_ = select_action(q, rng);                    // line 7: a from the policy
-      assert(action_ >= 0 && action_ < NumActions);
-    }
-    decay_traces(rates_.gamma * rates_.lambda);           // line 8: e ← γλe
-    set_traces();                                         // lines 9-13
-    phase_ = Phase::awaiting_end;
-    return action_;                                       // line 14: the caller executes a
+    return reinitialize ? restart(current, phi_current, rng) : continue_step();
   }
 
   // Lines 15-23, after the caller executed a (line 14) and observed the reward r and the next state s'
@@ -167,13 +217,17 @@ class SarsaLambda {
     action_ = select_action(q, rng);                              // line 19: next a
     assert(action_ >= 0 && action_ < NumActions);
     delta += rates_.gamma * (q[action_] + phi_);                  // line 20: δ ← δ + γ(Σ Θ(i,a) + Φ(s'))
-    update_weights(delta, active);                                // lines 21-23
+    if (kind_ == TraceKind::replacing_with_clearing) {
+      update_weights_and_decay(delta, active);                    // lines 21-23, and the next step's line 8
+    } else {
+      update_weights(delta, active);                              // lines 21-23
+    }
     phase_ = Phase::awaiting_begin;
   }
 
   // A terminal transition for episodic tasks (not used by the survival task): Q(terminal, ·) = 0 and
   // Φ(terminal) = 0, so δ = r − Σ_{i∈I_s} Θ(i,a) − Φ(s) (line 15 with a zero line 20); then lines 21-23.
-  // The next step must re-initialize (begin_step(true, ...)), which also clears the traces.
+  // The next step must be a restart, which also clears the traces.
   void end_episode(double reward) noexcept {
     assert(phase_ == Phase::awaiting_end && "SarsaLambda: end_episode without begin_step");
     assert(std::isfinite(reward));
@@ -205,7 +259,7 @@ class SarsaLambda {
     const int k = position_[static_cast<std::size_t>(feature)];
     if (k < 0) return 0.0;
     const TraceEntry& entry = active_[static_cast<std::size_t>(k)];
-    return entry.action == action ? entry.value : 0.0;
+    return entry.action == action ? values_[current_][static_cast<std::size_t>(k)] : 0.0;
   }
   [[nodiscard]] const Matrix& weights() const noexcept { return theta_; }  // Θ
   // e as a dense matrix (a copy, allocated: for tests and analysis, not for the hot path).
@@ -214,14 +268,15 @@ class SarsaLambda {
     Matrix e = Matrix::Zero(num_features_, NumActions);
     for (int k = 0; k < active_count_; ++k) {
       const TraceEntry& entry = active_[static_cast<std::size_t>(k)];
-      e(entry.row, entry.action) = entry.value;
+      e(entry.row, entry.action) = values_[current_][static_cast<std::size_t>(k)];
     }
     return e;
   }
 
   [[nodiscard]] int num_features() const noexcept { return num_features_; }
   [[nodiscard]] TraceKind kind() const noexcept { return kind_; }
-  // How many rows (features) currently have a non-zero trace (or may have, until the next decay).
+  // How many rows (features) are listed: those with a non-zero trace, and between end_step and the next step also
+  // those whose trace the next decay will set to 0 (underflow, or below the cutoff).
   [[nodiscard]] int active_trace_rows() const noexcept { return active_count_; }
 
  private:
@@ -270,22 +325,24 @@ class SarsaLambda {
       position_[static_cast<std::size_t>(row)] = -1;
     }
     active_count_ = 0;
+    decayed_ahead_ = false;
+    dropped_count_ = 0;
   }
 
   // Line 8, e ← γλe, on the listed rows only (the others are zero). A row whose traces become exactly zero
-  // (γλ = 0, or underflow) leaves the list.
+  // (γλ = 0, or underflow), or all below the cutoff, leaves the list.
   void decay_traces(double decay) noexcept {
-    if (decay == 1.0) return;  // 1·e = e exactly
+    if (decay == 1.0 && cutoff_ == 0.0) return;  // 1·e = e exactly
     int k = 0;
     if (kind_ == TraceKind::replacing_with_clearing) {
-      // The hot loop of the learner: a local pointer and count, so the stores to the list do not force the
-      // count to be reloaded (it changes only when a trace underflows to 0, which is rare).
-      TraceEntry* const entries = active_.data();
+      // A local pointer and count, so the stores to the list do not force the count to be reloaded (it changes
+      // only when a trace leaves, which is rare without a cutoff).
+      double* const values = values_[current_].data();
       int count = active_count_;
       while (k < count) {
-        const double e = entries[k].value * decay;
-        entries[k].value = e;
-        if (e == 0.0) {
+        const double e = values[k] * decay;
+        values[k] = e;
+        if (!(e >= cutoff_) || e == 0.0) {  // e >= 0 here; e == 0 catches a cutoff of 0
           active_count_ = count;
           remove_active(k);
           count = active_count_;
@@ -297,6 +354,11 @@ class SarsaLambda {
       while (k < active_count_) {
         auto e = trace_.row(active_[static_cast<std::size_t>(k)].row);
         e *= decay;
+        if (cutoff_ > 0.0) {
+          for (int a = 0; a < NumActions; ++a) {
+            if (std::abs(e[a]) < cutoff_) e[a] = 0.0;
+          }
+        }
         if ((e.array() == 0.0).all()) {
           remove_active(k);
         } else {
@@ -304,6 +366,15 @@ class SarsaLambda {
         }
       }
     }
+  }
+
+  // The fused pass's line 8: the decayed values e' become current, and the rows whose e' is 0 or below the cutoff
+  // leave the list (in decreasing position, so that each swap-remove moves a row that stays).
+  void take_decayed_traces() noexcept {
+    current_ ^= 1;
+    decayed_ahead_ = false;
+    for (int d = dropped_count_ - 1; d >= 0; --d) remove_active(dropped_[static_cast<std::size_t>(d)]);
+    dropped_count_ = 0;
   }
 
   // Lines 9-13 for every i ∈ I_s.
@@ -318,9 +389,8 @@ class SarsaLambda {
         case TraceKind::replacing_with_clearing: {
           // line 10: e(i,a) ← 1 (replacing trace); lines 11-13: e(i,a') ← 0 for a' ≠ a (optional clearing),
           // which here means that the row's one non-zero trace is now the one of a.
-          TraceEntry& entry = active_[static_cast<std::size_t>(k)];
-          entry.action = action_;
-          entry.value = 1.0;
+          active_[static_cast<std::size_t>(k)].action = action_;
+          values_[current_][static_cast<std::size_t>(k)] = 1.0;
           break;
         }
         case TraceKind::replacing:
@@ -344,10 +414,11 @@ class SarsaLambda {
       // Θ is row-major with NumActions columns: entry (row, action) is at row * NumActions + action.
       double* const theta = theta_.data();
       const TraceEntry* const entries = active_.data();
+      const double* const values = values_[current_].data();
       const int count = active_count_;
       for (int k = 0; k < count; ++k) {
         const TraceEntry& entry = entries[k];
-        theta[static_cast<std::ptrdiff_t>(entry.row) * NumActions + entry.action] += step * entry.value;
+        theta[static_cast<std::ptrdiff_t>(entry.row) * NumActions + entry.action] += step * values[k];
       }
     } else {
       for (int k = 0; k < active_count_; ++k) {
@@ -357,6 +428,43 @@ class SarsaLambda {
     }
   }
 
+  // Replacing traces with clearing: lines 21-23, Θ(i,a) += (αδ/N_t) e(i,a), and the next step's line 8,
+  // e'(i,a) = γλ e(i,a), in one pass. e' goes to the other value array (e stays current until continue_step), and
+  // the positions whose e' is 0 or below the cutoff are noted for removal then. Θ gets exactly update_weights's
+  // values and e' exactly decay_traces's; a restart discards e' with e.
+  void update_weights_and_decay(double delta, int active) noexcept {
+    assert(std::isfinite(delta) && active > 0);
+    const double decay = rates_.gamma * rates_.lambda;
+    const double divisor = divisor_ == StepDivisor::tilings ? static_cast<double>(NumTilings) : active;
+    const double step = rates_.alpha * delta / divisor;
+    double* const theta = theta_.data();
+    const TraceEntry* const entries = active_.data();
+    const double* const values = values_[current_].data();
+    double* const next = values_[current_ ^ 1].data();
+    int* const dropped = dropped_.data();
+    const double cutoff = cutoff_;
+    const int count = active_count_;
+    int dropped_count = 0;
+    if (step != 0.0) {  // Θ + 0·e = Θ: with a zero step only the decay runs
+      for (int k = 0; k < count; ++k) {
+        const TraceEntry& entry = entries[k];
+        const double e = values[k];
+        theta[static_cast<std::ptrdiff_t>(entry.row) * NumActions + entry.action] += step * e;
+        const double decayed = e * decay;
+        next[k] = decayed;
+        if (!(decayed >= cutoff) || decayed == 0.0) dropped[dropped_count++] = k;
+      }
+    } else {
+      for (int k = 0; k < count; ++k) {
+        const double decayed = values[k] * decay;
+        next[k] = decayed;
+        if (!(decayed >= cutoff) || decayed == 0.0) dropped[dropped_count++] = k;
+      }
+    }
+    dropped_count_ = dropped_count;
+    decayed_ahead_ = true;
+  }
+
   // Swap-remove entry k of the list (order does not matter: each row is updated independently).
   void remove_active(int k) noexcept {
     const auto slot = static_cast<std::size_t>(k);
@@ -364,16 +472,19 @@ class SarsaLambda {
     const auto last = static_cast<std::size_t>(--active_count_);
     if (slot != last) {
       active_[slot] = active_[last];
+      if (kind_ == TraceKind::replacing_with_clearing) {
+        values_[0][slot] = values_[0][last];
+        values_[1][slot] = values_[1][last];
+      }
       position_[static_cast<std::size_t>(active_[slot].row)] = k;
     }
   }
 
-  // One listed row. With clearing, `action` and `value` are its one possibly non-zero trace e(row, action);
-  // otherwise only `row` is used and the traces are in trace_.
+  // One listed row. With clearing, `action` and values_[current_][k] are its one possibly non-zero trace
+  // e(row, action); otherwise only `row` is used and the traces are in trace_.
   struct TraceEntry {
     int row = 0;
     int action = 0;
-    double value = 0.0;
   };
 
   int num_features_;
@@ -381,6 +492,14 @@ class SarsaLambda {
   Matrix trace_;                             // e (n_t × |A|); empty with clearing (the list holds e)
   std::vector<TraceEntry> active_;           // rows with non-zero traces: the first active_count_ entries
   std::vector<int> position_;                // per row: its index in active_, or -1 if not listed
+  // With clearing: the listed traces e, values_[current_][k] for active_[k]; the other array receives the next
+  // step's decayed values in end_step's fused pass (decayed_ahead_), and dropped_ the positions that then leave.
+  std::array<std::vector<double>, 2> values_;
+  int current_ = 0;
+  bool decayed_ahead_ = false;
+  std::vector<int> dropped_;
+  int dropped_count_ = 0;
+  double cutoff_ = 0.0;
   int active_count_ = 0;
   Features features_{};                      // I_s of the current s
   double phi_ = 0.0;                         // Φ(s)
