@@ -5,7 +5,8 @@
 //     tail LED, the selector s1), 2 * 180 + 3 = 363 features.
 //   - RbfPotential<2>::value (Eqs. 9-10): 4 x 3 centres, sigma = sqrt(2)/4; 15 parameters (foraging) and 27
 //     (mating).
-//   - one Sarsa(lambda) step of Algorithm 3 (Appendix C): begin_step (lines 2-13) + end_step (lines 15-23),
+//   - one Sarsa(lambda) step of Algorithm 3 (Appendix C): restart or continue_step (lines 2-13) + end_step (lines
+//     15-23),
 //     SarsaLambda<5, 3> over 183 features (foraging) and SarsaLambda<7, 3> over 363 features (mating), with the
 //     metaparameters the evolved agents settle at (Section 4.4: alpha 0.24, gamma 0.94, lambda 0.3), greedy
 //     (tau = 0, Section 3.5) and softmax with tau = 0.5 (Eq. 6).
@@ -208,7 +209,7 @@ std::size_t run_step(Learner<Actions>& learner, const std::vector<Transition>& s
                      embevo::Rng& rng) {
   const Transition& now = steps[t];
   if (now.lifetime_start) learner.reset_weights();
-  const int action = learner.begin_step(now.reinitialize, now.features, now.phi, rng);
+  const int action = now.reinitialize ? learner.restart(now.features, now.phi, rng) : learner.continue_step();
   benchmark::DoNotOptimize(action);
   const std::size_t next = t + 1 == kTrajectory ? 0 : t + 1;
   learner.end_step(now.reward, steps[next].features, steps[next].phi, rng);

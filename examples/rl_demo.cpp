@@ -39,10 +39,9 @@ Result learn(bool shaping, std::uint64_t seed) {
     std::array<double, 2> p{embevo::uniform_real(rng, 0.0, 0.3), embevo::uniform_real(rng, 0.0, 0.3)};
     auto state = embevo::FeatureState<2>::continuous(p);
     int steps = 0;
-    bool reinitialize = true;
+    int a = learner.restart(coder.active(state), potential.value(state, v), rng);  // an episode's first step
     for (; steps < kMaxSteps; ++steps) {
-      const int a = learner.begin_step(reinitialize, coder.active(state), potential.value(state, v), rng);
-      reinitialize = false;
+      if (steps > 0) a = learner.continue_step();
       const double dx = a == 0 ? 0.05 : a == 1 ? -0.05 : 0.0;
       const double dy = a == 2 ? 0.05 : a == 3 ? -0.05 : 0.0;
       p[0] = std::clamp(p[0] + dx + embevo::normal(rng, 0.0, 0.01), 0.0, 1.0);

@@ -1,6 +1,11 @@
 // Umbrella header: every public component of embevo.
 #pragma once
 
+// math/: portable elementary functions (the same bits on every platform) and the backends components take
+#include <embevo/math/backend.hpp>
+#include <embevo/math/batch.hpp>
+#include <embevo/math/elementary.hpp>
+
 // random/: the engine and the library's own distributions
 #include <embevo/random/distributions.hpp>
 #include <embevo/random/xoshiro256.hpp>

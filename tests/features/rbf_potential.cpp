@@ -327,3 +327,26 @@ TEST_CASE("value() on the unrolled 2-D grids is bit for bit the general evaluati
     }
   }
 }
+
+TEST_CASE("RbfPotential<D, PortableMath>: Eq. 9-10 with embevo::math's exp, within 1e-15 of the C library's") {
+  // The same algorithm on another exp: both are within an ulp of e^x, so Phi differs by a few ulps at most; the
+  // unrolled grid evaluation stays bit for bit the general one.
+  using Portable = RbfPotential<2, embevo::PortableMath>;
+  const Potential2::Config config{.centres = {4, 3}, .selectors = 2, .specials = 3};
+  const Potential2 libm(config);
+  const Portable portable(Portable::Config{.centres = {4, 3}, .selectors = 2, .specials = 3});
+  REQUIRE(portable.unrolled());
+  Rng rng(4242);
+  std::vector<double> v(static_cast<std::size_t>(libm.num_parameters()));
+  for (double& x : v) x = embevo::normal(rng, 0.0, 0.1);
+  double worst = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    const State2 s = State2::continuous({embevo::uniform01(rng), embevo::uniform01(rng)}, embevo::uniform_int(rng, 0, 1));
+    const double a = libm.value(s, v);
+    const double b = portable.value(s, v);
+    REQUIRE(b == portable.value_general(s, v));
+    worst = std::max(worst, std::abs(a - b));
+  }
+  CHECK(worst < 1e-15);
+  CHECK(portable.value(State2::special_state(1), v) == v[static_cast<std::size_t>(portable.first_special_parameter() + 1)]);
+}

@@ -279,3 +279,25 @@ TEST_CASE("atan2: the special values of C Annex F, quadrants and signed zeros") 
   CHECK(math::atan2(kMinSubnormal, kMinSubnormal) == pi / 4);
   CHECK(math::atan2(kMinSubnormal, 1.0) == kMinSubnormal);
 }
+
+TEST_CASE("sqrt_constexpr is the correctly rounded square root, in constant expressions too") {
+  static_assert(math::sqrt_constexpr(4.0) == 2.0);
+  static_assert(math::sqrt_constexpr(0.25) == 0.5);
+  static_assert(math::exp(0.0) == 1.0);  // exp and log are constexpr as well (the ziggurat's tables use them)
+  static_assert(math::log(1.0) == 0.0);
+  Rng rng(107);
+  for (int i = 0; i < 200000; ++i) {
+    const double x = random_double(rng, -1074 + 52, 1023, false);
+    REQUIRE(math::sqrt_constexpr(x) == std::sqrt(x));
+  }
+  for (int i = 0; i < 10000; ++i) {
+    const double x = std::bit_cast<double>(rng() & 0x000FFFFFFFFFFFFFULL);  // subnormal
+    REQUIRE(math::sqrt_constexpr(x) == std::sqrt(x));
+  }
+  CHECK(math::sqrt_constexpr(0.0) == 0.0);
+  CHECK(std::signbit(math::sqrt_constexpr(-0.0)));
+  CHECK(math::sqrt_constexpr(kInf) == kInf);
+  CHECK(std::isnan(math::sqrt_constexpr(-1.0)));
+  CHECK(std::isnan(math::sqrt_constexpr(kNaN)));
+  CHECK(math::sqrt_constexpr(DBL_MAX) == std::sqrt(DBL_MAX));
+}

@@ -13,7 +13,9 @@
 // Evaluation: two-dimensional grids of 2..5 centres per dimension (the paper's 4 x 3 among them) are evaluated by
 // the same operations in the same order with the centre counts known at compile time, so that the short loops are
 // unrolled; the choice is made once, at construction, and the result is bit for bit that of the general loops
-// (value_general, kept for other grids and for the tests).
+// (value_general, kept for other grids and for the tests). The exponentials come from the Math backend (two per
+// dimension and state, so there is no loop of Gaussians to vectorize: the recurrence below replaces n_d - 2 of the
+// n_d exponentials by products).
 //
 // Parameter layout of v (the genotype's shaping segment; docs/rbf_potential.md): selector block b = 0 ..
 // selectors-1 of P = prod_d n_d values, grid index i = sum_d j_d * prod_{e<d} n_e (dimension 0 fastest), at
@@ -33,10 +35,13 @@
 #include <string>
 
 #include <embevo/features/feature_state.hpp>
+#include <embevo/math/backend.hpp>
 
 namespace embevo {
 
-template <std::size_t D>
+// Math: where exp comes from (DefaultMath; PortableMath gives the same bits on every platform, docs/math.md).
+template <std::size_t D, class Math = DefaultMath>
+  requires MathBackend<Math>
 class RbfPotential {
   static_assert(D >= 1, "RbfPotential needs at least one continuous dimension");
 
@@ -83,7 +88,7 @@ class RbfPotential {
     for (std::size_t d = 0; d < D; ++d) {
       const int n = config.centres[d];
       spacing_[d] = n == 1 ? 0.0 : 1.0 / static_cast<double>(n - 1);
-      step_factor_[d] = std::exp(-2.0 * spacing_[d] * spacing_[d] * inv_two_sigma_sq_);
+      step_factor_[d] = Math::exp(-2.0 * spacing_[d] * spacing_[d] * inv_two_sigma_sq_);
       for (int j = 0; j < n; ++j) {
         centre_[d][static_cast<std::size_t>(j)] = n == 1 ? 0.5 : static_cast<double>(j) / static_cast<double>(n - 1);
       }
@@ -206,9 +211,9 @@ class RbfPotential {
     const int nearest = static_cast<int>(x * (n - 1) + 0.5);  // round to nearest; x >= 0, so truncation works
     const double a = x - centre_[d][static_cast<std::size_t>(nearest)];  // |a| <= h / 2
     // First ratios up and down: exp((2 a h - h^2) k) and exp(-(2 a h + h^2) k) = exp(-2 h^2 k) / the first.
-    const double up = std::exp((2.0 * a * h - h * h) * inv_two_sigma_sq_);
+    const double up = Math::exp((2.0 * a * h - h * h) * inv_two_sigma_sq_);
     // The quotient saves an exponential; when `up` is tiny (narrow sigma) it would lose precision or give 0/0.
-    const double down = up > 1e-100 ? step / up : std::exp(-(2.0 * a * h + h * h) * inv_two_sigma_sq_);
+    const double down = up > 1e-100 ? step / up : Math::exp(-(2.0 * a * h + h * h) * inv_two_sigma_sq_);
     w[nearest] = 1.0;
     double sum = 1.0;
     double ratio = up;  // upwards: g[j+1] = g[j] exp((2 a_j h - h^2) k)

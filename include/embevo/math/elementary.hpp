@@ -232,14 +232,14 @@ inline constexpr std::uint64_t kTwoOverPiBits[20] = {
   return from_bits(static_cast<std::uint64_t>(k + 1023) << 52);
 }
 // The nearest integer to x (ties to even), |x| < 2^51, as a double: the addition of 1.5 * 2^52 rounds at the units.
-[[nodiscard]] inline double round_to_integer(double x) noexcept {
+[[nodiscard]] constexpr double round_to_integer(double x) noexcept {
   EMBEVO_MATH_NO_CONTRACT
   constexpr double shifter = 0x1.8p52;
   return (x + shifter) - shifter;
 }
 
 // s + e = a + b exactly (Knuth's TwoSum).
-inline void two_sum(double a, double b, double& s, double& e) noexcept {
+constexpr void two_sum(double a, double b, double& s, double& e) noexcept {
   EMBEVO_MATH_NO_CONTRACT
   s = a + b;
   const double bb = s - a;
@@ -247,7 +247,7 @@ inline void two_sum(double a, double b, double& s, double& e) noexcept {
 }
 
 // p + e = a * b exactly (Dekker's product with Veltkamp's splitting; |a|, |b| < 2^995).
-inline void two_product(double a, double b, double& p, double& e) noexcept {
+constexpr void two_product(double a, double b, double& p, double& e) noexcept {
   EMBEVO_MATH_NO_CONTRACT
   constexpr double splitter = 0x1.0p27 + 1.0;
   const double ca = splitter * a;
@@ -440,7 +440,7 @@ struct Reduced {
 // e^x. Error <= 0.52 ulp for normal results (measured maximum in docs/math.md); subnormal results are rounded twice
 // (<= 1 ulp of the subnormal spacing). exp(+-0) = 1 exactly; overflow gives +inf (x > 709.78), underflow +0
 // (x < -745.13); exp(-inf) = +0, exp(+inf) = +inf, NaN gives NaN.
-[[nodiscard]] inline double exp(double x) noexcept {
+[[nodiscard]] constexpr double exp(double x) noexcept {
   EMBEVO_MATH_NO_CONTRACT
   constexpr double inv_ln2_128 = 0x1.71547652b82fep+7;  // 128 / ln 2
   constexpr double ln2_128_hi = 0x1.62e42fee00000p-8;   // ln 2 / 128, 32 bits: n * hi is exact for |n| < 2^21
@@ -472,7 +472,7 @@ struct Reduced {
 
 // Natural logarithm. Error < 1 ulp (measured maximum in docs/math.md). log(1) = +0; log(+-0) = -inf; log(x < 0) and
 // log(NaN) = NaN; log(+inf) = +inf; subnormal arguments are exact-scaled first.
-[[nodiscard]] inline double log(double x) noexcept {
+[[nodiscard]] constexpr double log(double x) noexcept {
   EMBEVO_MATH_NO_CONTRACT
   if (!(x > 0.0) || x == __builtin_inf()) {
     if (x == 0.0) return -__builtin_inf();
@@ -515,6 +515,43 @@ struct Reduced {
   double lo = 0.0;
   detail::two_sum(kd * ln2_hi, f, hi, lo);
   return hi + (lo - (s * (f - 2.0 * r) - kd * ln2_lo));
+}
+
+// sqrt x, correctly rounded, for constant evaluation (std::sqrt is not constexpr before C++26; at run time
+// std::sqrt is IEEE-754's correctly rounded square root on every platform, and this function gives the same
+// bits). Newton's iteration from an exact power-of-2 scaling, then the nearest of three neighbours, chosen by the
+// exact residual. x >= 0 or NaN; sqrt(-x) is NaN, sqrt(+-0) = +-0, sqrt(+inf) = +inf.
+[[nodiscard]] constexpr double sqrt_constexpr(double x) noexcept {
+  EMBEVO_MATH_NO_CONTRACT
+  if (!(x > 0.0) || x == __builtin_inf()) return x < 0.0 ? __builtin_nan("") : x;
+  // x = m 4^k with m in [1, 4): sqrt x = sqrt(m) 2^k.
+  double m = x;
+  double scale = 1.0;
+  while (m >= 4.0) {
+    m *= 0.25;
+    scale *= 2.0;
+  }
+  while (m < 1.0) {
+    m *= 4.0;
+    scale *= 0.5;
+  }
+  double y = 1.5;
+  for (int i = 0; i < 8; ++i) y = 0.5 * (y + m / y);  // quadratic convergence from within a factor 1.5
+  // The nearest double to sqrt(m): of y - ulp, y, y + ulp, the one whose square is closest to m (exact residuals).
+  double best = y;
+  double best_residual = __builtin_inf();
+  const double candidates[3] = {detail::from_bits(detail::bits_of(y) - 1), y, detail::from_bits(detail::bits_of(y) + 1)};
+  for (const double candidate : candidates) {
+    double p = 0.0;
+    double e = 0.0;
+    detail::two_product(candidate, candidate, p, e);
+    const double residual = detail::abs((p - m) + e);
+    if (residual < best_residual) {
+      best_residual = residual;
+      best = candidate;
+    }
+  }
+  return best * scale;  // exact: scale is a power of 2 and the result stays normal
 }
 
 // sin x and cos x together (one reduction). Error < 1 ulp for every finite x (measured maxima in docs/math.md),

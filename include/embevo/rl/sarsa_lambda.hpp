@@ -87,6 +87,7 @@ class SarsaLambda {
         theta_(Matrix::Zero(num_features_, NumActions)),
         trace_(Matrix::Zero(kind == TraceKind::replacing_with_clearing ? 0 : num_features_, NumActions)),
         active_(static_cast<std::size_t>(num_features_), TraceEntry{}),
+        slot_(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0),
         position_(static_cast<std::size_t>(num_features_), -1),
         values_{std::vector<double>(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0),
                 std::vector<double>(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0)},
@@ -390,6 +391,7 @@ class SarsaLambda {
           // line 10: e(i,a) ← 1 (replacing trace); lines 11-13: e(i,a') ← 0 for a' ≠ a (optional clearing),
           // which here means that the row's one non-zero trace is now the one of a.
           active_[static_cast<std::size_t>(k)].action = action_;
+          slot_[static_cast<std::size_t>(k)] = i * NumActions + action_;
           values_[current_][static_cast<std::size_t>(k)] = 1.0;
           break;
         }
@@ -413,13 +415,10 @@ class SarsaLambda {
     if (kind_ == TraceKind::replacing_with_clearing) {
       // Θ is row-major with NumActions columns: entry (row, action) is at row * NumActions + action.
       double* const theta = theta_.data();
-      const TraceEntry* const entries = active_.data();
+      const int* const slots = slot_.data();
       const double* const values = values_[current_].data();
       const int count = active_count_;
-      for (int k = 0; k < count; ++k) {
-        const TraceEntry& entry = entries[k];
-        theta[static_cast<std::ptrdiff_t>(entry.row) * NumActions + entry.action] += step * values[k];
-      }
+      for (int k = 0; k < count; ++k) theta[slots[k]] += step * values[k];
     } else {
       for (int k = 0; k < active_count_; ++k) {
         const int row = active_[static_cast<std::size_t>(k)].row;
@@ -437,28 +436,45 @@ class SarsaLambda {
     const double decay = rates_.gamma * rates_.lambda;
     const double divisor = divisor_ == StepDivisor::tilings ? static_cast<double>(NumTilings) : active;
     const double step = rates_.alpha * delta / divisor;
-    double* const theta = theta_.data();
-    const TraceEntry* const entries = active_.data();
+    double* const theta = theta_.data();  // row-major: (row, action) is at slot row * NumActions + action
+    const int* const slots = slot_.data();
     const double* const values = values_[current_].data();
     double* const next = values_[current_ ^ 1].data();
     int* const dropped = dropped_.data();
     const double cutoff = cutoff_;
     const int count = active_count_;
     int dropped_count = 0;
-    if (step != 0.0) {  // Θ + 0·e = Θ: with a zero step only the decay runs
-      for (int k = 0; k < count; ++k) {
-        const TraceEntry& entry = entries[k];
-        const double e = values[k];
-        theta[static_cast<std::ptrdiff_t>(entry.row) * NumActions + entry.action] += step * e;
-        const double decayed = e * decay;
-        next[k] = decayed;
-        if (!(decayed >= cutoff) || decayed == 0.0) dropped[dropped_count++] = k;
+    if (cutoff == 0.0) {
+      // Exact mode: a trace leaves only when it underflows to 0, which is rare; a flag, not a branch, notes it,
+      // and a second pass collects the positions only then.
+      bool any_zero = false;
+      if (step != 0.0) {  // Θ + 0·e = Θ: with a zero step only the decay runs
+        for (int k = 0; k < count; ++k) {
+          const double e = values[k];
+          theta[slots[k]] += step * e;
+          const double decayed = e * decay;
+          next[k] = decayed;
+          any_zero |= decayed == 0.0;
+        }
+      } else {
+        for (int k = 0; k < count; ++k) {
+          const double decayed = values[k] * decay;
+          next[k] = decayed;
+          any_zero |= decayed == 0.0;
+        }
+      }
+      if (any_zero) {
+        for (int k = 0; k < count; ++k) {
+          if (next[k] == 0.0) dropped[dropped_count++] = k;
+        }
       }
     } else {
       for (int k = 0; k < count; ++k) {
-        const double decayed = values[k] * decay;
+        const double e = values[k];
+        if (step != 0.0) theta[slots[k]] += step * e;
+        const double decayed = e * decay;
         next[k] = decayed;
-        if (!(decayed >= cutoff) || decayed == 0.0) dropped[dropped_count++] = k;
+        if (!(decayed >= cutoff)) dropped[dropped_count++] = k;  // decayed >= 0; below the cutoff (> 0) it leaves
       }
     }
     dropped_count_ = dropped_count;
@@ -473,6 +489,7 @@ class SarsaLambda {
     if (slot != last) {
       active_[slot] = active_[last];
       if (kind_ == TraceKind::replacing_with_clearing) {
+        slot_[slot] = slot_[last];
         values_[0][slot] = values_[0][last];
         values_[1][slot] = values_[1][last];
       }
@@ -491,6 +508,7 @@ class SarsaLambda {
   Matrix theta_;                             // Θ (n_t × |A|)
   Matrix trace_;                             // e (n_t × |A|); empty with clearing (the list holds e)
   std::vector<TraceEntry> active_;           // rows with non-zero traces: the first active_count_ entries
+  std::vector<int> slot_;                    // with clearing: active_[k]'s index in Θ's data, row * |A| + action
   std::vector<int> position_;                // per row: its index in active_, or -1 if not listed
   // With clearing: the listed traces e, values_[current_][k] for active_[k]; the other array receives the next
   // step's decayed values in end_step's fused pass (decayed_ahead_), and dropped_ the positions that then leave.
