@@ -21,6 +21,8 @@
 #include <embevo/features/tile_coder.hpp>
 #include <embevo/random/distributions.hpp>
 #include <embevo/random/xoshiro256.hpp>
+#include <embevo/math/backend.hpp>
+#include <embevo/rl/action_selection.hpp>
 #include <embevo/rl/sarsa_lambda.hpp>
 
 #include <benchmark/benchmark.h>
@@ -125,6 +127,60 @@ void rbf_potential(benchmark::State& state, ModuleShape shape) {
 
 BENCHMARK_CAPTURE(rbf_potential, foraging_15, kForaging)->ArgName("special_pct")->Arg(0)->Arg(20);
 BENCHMARK_CAPTURE(rbf_potential, mating_27, kMating)->ArgName("special_pct")->Arg(0)->Arg(20);
+
+// The same with embevo::math's portable exp (RbfPotential<2, PortableMath>).
+void rbf_potential_portable(benchmark::State& state, ModuleShape shape) {
+  const embevo::RbfPotential<2, embevo::PortableMath> potential(
+      {.centres = {4, 3}, .selectors = shape.selectors, .specials = shape.specials});
+  const auto states = random_states(shape, static_cast<double>(state.range(0)) / 100.0, kSeed);
+  const auto v = random_potentials(potential.num_parameters(), kSeed + 1);
+  const std::span<const double> view(v);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    double phi = potential.value(states[i], view);
+    benchmark::DoNotOptimize(phi);
+    i = (i + 1) & (kStates - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(rbf_potential_portable, mating_27, kMating)->ArgName("special_pct")->Arg(0);
+
+// ---------------------------------------------------------------------------------------------------------------
+// 2b. Softmax action selection over 7 actions (Eq. 6, tau = 0.5) with the C library's exp (BoltzmannPolicy) and
+// the portable one (PortableBoltzmannPolicy), on 4096 precomputed Q vectors; and normal draws, Marsaglia's polar
+// method (standard_normal) against the ziggurat (standard_normal_ziggurat).
+
+template <class Policy>
+void softmax_select(benchmark::State& state) {
+  embevo::Rng setup(kSeed + 5);
+  std::vector<embevo::ActionValues<7>> qs(kStates);
+  for (auto& q : qs) {
+    for (int a = 0; a < 7; ++a) q[a] = embevo::normal(setup, 0.0, 0.5);
+  }
+  const Policy policy(0.5);
+  embevo::Rng rng(kSeed + 6);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(policy.select(qs[i], rng));
+    i = (i + 1) & (kStates - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_TEMPLATE(softmax_select, embevo::BoltzmannPolicy);
+BENCHMARK_TEMPLATE(softmax_select, embevo::PortableBoltzmannPolicy);
+
+void normal_polar(benchmark::State& state) {
+  embevo::Rng rng(kSeed + 7);
+  for (auto _ : state) benchmark::DoNotOptimize(embevo::standard_normal(rng));
+  state.SetItemsProcessed(state.iterations());
+}
+void normal_ziggurat(benchmark::State& state) {
+  embevo::Rng rng(kSeed + 7);
+  for (auto _ : state) benchmark::DoNotOptimize(embevo::standard_normal_ziggurat(rng));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(normal_polar);
+BENCHMARK(normal_ziggurat);
 
 // ---------------------------------------------------------------------------------------------------------------
 // 3. One Sarsa(lambda) step on a realistic state sequence.

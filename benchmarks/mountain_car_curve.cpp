@@ -1,7 +1,7 @@
 // Prints Mountain Car's learning curve (benchmarks/mountain_car.hpp) in exact mode and with trace cutoffs: the mean
 // steps per episode over seeds, per block of episodes, the mean number of listed trace rows per step, and the
 // wall-clock Sarsa steps per second of each setting (a rough figure; bench_mountain_car is the measurement).
-// Usage: mountain_car_curve [seeds (default 10)] [episodes (default 200)].
+// Usage: mountain_car_curve [seeds (default 10)] [episodes (default 200)] [one cutoff (default: 0, 1e-4, 1e-2)].
 #include "mountain_car.hpp"
 
 #include <chrono>
@@ -16,11 +16,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mountain_car_curve: seeds and episodes must be >= 1\n");
     return 2;
   }
+  std::vector<double> cutoffs{0.0, 1e-4, 1e-2};
+  if (argc > 3) cutoffs = {std::atof(argv[3])};
+  if (cutoffs.front() < 0.0) {
+    std::fprintf(stderr, "mountain_car_curve: the cutoff must be >= 0\n");
+    return 2;
+  }
   const int block = episodes >= 100 ? 20 : 1;
   const auto coder = mountain_car::make_coder();
   std::printf("Mountain Car, Sarsa(lambda = 0.9), 10 tilings of 10 x 10, replacing traces with clearing, alpha = 0.5\n");
   std::printf("mean steps per episode over %d seeds, by blocks of %d episodes\n", seeds, block);
-  for (const double cutoff : {0.0, 1e-4, 1e-2}) {
+  for (const double cutoff : cutoffs) {
     std::vector<double> mean(static_cast<std::size_t>(episodes), 0.0);
     std::vector<double> sq(static_cast<std::size_t>(episodes), 0.0);
     double rows = 0.0;

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Builds and runs the Google Benchmark harness (benchmarks/): embevo's components (tile coding, RBF potential, one
-# Sarsa(lambda) step) and the survival task (one arena step, whole runs, runs over threads).
+# Sarsa(lambda) step, the softmax and RBF on the portable math), the elementary functions (the C library's against
+# embevo::math's), Sarsa(lambda) on Mountain Car (exact and with trace cutoffs), and the survival task (one arena
+# step, whole runs, runs over threads).
 #
 # Usage: scripts/benchmark.sh [benchmark options...]     e.g. scripts/benchmark.sh --benchmark_filter=sarsa
-#   Configures build-bench/ (Release, benchmarks on, tests and examples off), builds bench_components and
-#   bench_survival, runs both and prints the console table; the full results (every repetition, the machine
-#   context) go to out/benchmarks/components.json and out/benchmarks/survival.json, and nproc, the CPU model and
-#   the load average before and after to out/benchmarks/machine.txt. Takes about 1-2 minutes.
+#   Configures build-bench/ (Release, benchmarks on, tests and examples off), builds bench_components, bench_math,
+#   bench_mountain_car and bench_survival, runs them and prints the console table; the full results (every
+#   repetition, the machine context) go to out/benchmarks/<name>.json, and nproc, the CPU model and the load average
+#   before and after to out/benchmarks/machine.txt. Takes about 2-3 minutes. BENCH_ONLY="components math" runs
+#   only the named harnesses (default: all four).
 # Environment: BENCH_MIN_TIME (seconds per benchmark and repetition, default 0.3), BENCH_REPETITIONS (default 3;
 #   the table shows their mean, median, stddev and cv), JOBS (build parallelism, default nproc), BENCH_CPU (a CPU
 #   number: the single-thread benchmarks run pinned to it with taskset, the thread-scaling ones unpinned; on a
@@ -33,7 +36,10 @@ fi
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DEMBEVO_BUILD_BENCHMARKS=ON -DEMBEVO_BUILD_TESTS=OFF \
   -DEMBEVO_BUILD_EXAMPLES=OFF >/dev/null
-cmake --build "$build" --target bench_components bench_survival -j "$jobs"
+only="${BENCH_ONLY:-components math mountain_car survival}"
+targets=()
+for name in $only; do targets+=("bench_$name"); done
+cmake --build "$build" --target "${targets[@]}" -j "$jobs"
 
 mkdir -p "$out"
 rm -f "$out"/*.json  # only this run's results
@@ -64,15 +70,19 @@ run() {  # run NAME OUTPUT [PREFIX...] -- [OPTIONS...]
     --benchmark_out_format=json \
     "$@"
 }
+pin=()
 if [[ -n ${BENCH_CPU:-} ]]; then
   echo "single-thread benchmarks pinned to CPU $BENCH_CPU" | tee -a "$out/machine.txt"
-  run components components taskset -c "$BENCH_CPU" -- "$@"
-  run survival survival taskset -c "$BENCH_CPU" -- --benchmark_filter=-run_jobs "$@"
-  run survival survival_threads -- --benchmark_filter=run_jobs "$@"
-else
-  run components components -- "$@"
-  run survival survival -- "$@"
+  pin=(taskset -c "$BENCH_CPU")
 fi
+for name in $only; do
+  if [[ $name == survival && -n ${BENCH_CPU:-} ]]; then
+    run survival survival "${pin[@]}" -- --benchmark_filter=-run_jobs "$@"
+    run survival survival_threads -- --benchmark_filter=run_jobs "$@"
+  else
+    run "$name" "$name" "${pin[@]}" -- "$@"
+  fi
+done
 
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out/machine.txt"
 echo "results: $(ls "$out"/*.json | tr '\n' ' ')$out/machine.txt"

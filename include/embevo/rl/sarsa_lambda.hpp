@@ -445,25 +445,25 @@ class SarsaLambda {
     const int count = active_count_;
     int dropped_count = 0;
     if (cutoff == 0.0) {
-      // Exact mode: a trace leaves only when it underflows to 0, which is rare; a flag, not a branch, notes it,
-      // and a second pass collects the positions only then.
-      bool any_zero = false;
+      // Exact mode: a trace leaves only when it underflows to 0, which is rare; the smallest decayed value (one
+      // minimum per row, no branch) tells whether any did, and a second pass collects the positions only then.
+      double smallest = 1.0;
       if (step != 0.0) {  // Θ + 0·e = Θ: with a zero step only the decay runs
         for (int k = 0; k < count; ++k) {
           const double e = values[k];
           theta[slots[k]] += step * e;
           const double decayed = e * decay;
           next[k] = decayed;
-          any_zero |= decayed == 0.0;
+          smallest = decayed < smallest ? decayed : smallest;
         }
       } else {
         for (int k = 0; k < count; ++k) {
           const double decayed = values[k] * decay;
           next[k] = decayed;
-          any_zero |= decayed == 0.0;
+          smallest = decayed < smallest ? decayed : smallest;
         }
       }
-      if (any_zero) {
+      if (smallest == 0.0) {
         for (int k = 0; k < count; ++k) {
           if (next[k] == 0.0) dropped[dropped_count++] = k;
         }
