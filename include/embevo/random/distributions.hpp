@@ -127,31 +127,54 @@ inline constexpr Ziggurat kZiggurat = make_ziggurat();
 // r + t, t = -ln(U1)/r, accepted when -2 ln(U2) > t^2 (embevo::math::log). Every function it uses is
 // embevo::math's, so a seed gives the same normals on every platform. The stream differs from standard_normal's
 // (a different algorithm), which stays as it was.
+namespace detail {
+
+#if defined(_MSC_VER) && !defined(__clang__)
+#define EMBEVO_NOINLINE __declspec(noinline)
+#else
+#define EMBEVO_NOINLINE __attribute__((noinline))
+#endif
+
+// The ziggurat's rare cases, out of line so that the common one inlines into the caller: the tail beyond r
+// (layer 0) or the wedge test of layer i for x = U x_i, then, on rejection, new draws until one is accepted.
 template <RandomEngine64 G>
-double standard_normal_ziggurat(G& rng) noexcept {
-  const detail::Ziggurat& z = detail::kZiggurat;
+EMBEVO_NOINLINE double ziggurat_rest(G& rng, std::size_t i, double x, bool negative) noexcept {
+  const Ziggurat& z = kZiggurat;
   for (;;) {
-    const std::uint64_t bits = rng();
-    const auto i = static_cast<std::size_t>(bits & 0xFF);
-    const bool negative = ((bits >> 8) & 1) != 0;
-    const double u = static_cast<double>(bits >> 11) * 0x1.0p-53;
-    const double x = u * z.x[i];
-    if (x < z.x[i + 1]) return negative ? -x : x;  // inside the rectangle that lies under the curve
     if (i == 0) {
       // The tail x > r. 1 - uniform01 is in (0, 1], so the logarithms are finite.
       double t = 0.0;
       double y = 0.0;
       do {
-        t = -math::log(1.0 - uniform01(rng)) / detail::Ziggurat::r;
+        t = -math::log(1.0 - uniform01(rng)) / Ziggurat::r;
         y = -math::log(1.0 - uniform01(rng));
       } while (!(y + y > t * t));
-      const double tail = detail::Ziggurat::r + t;
+      const double tail = Ziggurat::r + t;
       return negative ? -tail : tail;
     }
     // The wedge between f(x_i) and f(x_{i+1}): keep x when a uniform height under the box falls under f(x).
     const double height = z.f[i] + uniform01(rng) * (z.f[i + 1] - z.f[i]);
     if (height < math::exp(-0.5 * x * x)) return negative ? -x : x;
+    // Rejected: a new draw, as in standard_normal_ziggurat.
+    const std::uint64_t bits = rng();
+    i = static_cast<std::size_t>(bits & 0xFF);
+    negative = ((bits >> 8) & 1) != 0;
+    x = static_cast<double>(bits >> 11) * 0x1.0p-53 * z.x[i];
+    if (x < z.x[i + 1]) return negative ? -x : x;
   }
+}
+
+}  // namespace detail
+
+template <RandomEngine64 G>
+double standard_normal_ziggurat(G& rng) noexcept {
+  const detail::Ziggurat& z = detail::kZiggurat;
+  const std::uint64_t bits = rng();
+  const auto i = static_cast<std::size_t>(bits & 0xFF);
+  const bool negative = ((bits >> 8) & 1) != 0;
+  const double x = static_cast<double>(bits >> 11) * 0x1.0p-53 * z.x[i];
+  if (x < z.x[i + 1]) return negative ? -x : x;  // inside the rectangle that lies under the curve
+  return detail::ziggurat_rest(rng, i, x, negative);
 }
 
 // Normal with the given mean and standard deviation, by the ziggurat method (standard_normal_ziggurat).
