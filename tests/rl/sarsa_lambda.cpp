@@ -850,3 +850,22 @@ TEST_CASE("trace cutoff: a trace below the threshold after line 8 is dropped, wi
   CHECK(exact.trace(0, a0) == 0.0625);
   CHECK(exact.active_trace_rows() == 3);
 }
+
+TEST_CASE("rates or cutoff changed between end_step and continue_step: the next line 8 uses the new ones") {
+  // gamma lambda = 0.5 at end_step, then 0.25 before continue_step: e(0, a) = 1 becomes 0.25 (as the dense
+  // algorithm, which decays in line 8 with the rates of that moment); a cutoff set then drops it.
+  using Learner = SarsaLambda<2, 1, embevo::GreedyPolicy>;
+  Learner learner(3);
+  learner.set_rates({0.1, 1.0, 0.5});
+  Rng rng(3);
+  const int a0 = learner.restart(features<1>({0}), 0.0, rng);
+  learner.end_step(0.0, features<1>({1}), 0.0, rng);
+  learner.set_rates({0.1, 0.5, 0.5});
+  learner.continue_step();
+  CHECK(learner.trace(0, a0) == 0.25);
+  learner.end_step(0.0, features<1>({2}), 0.0, rng);
+  learner.set_trace_cutoff(0.1);  // 0.25 * 0.25 = 0.0625 < 0.1: dropped at the next line 8
+  learner.continue_step();
+  CHECK(learner.trace(0, a0) == 0.0);
+  CHECK(learner.active_trace_rows() == 2);
+}

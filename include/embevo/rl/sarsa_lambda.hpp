@@ -109,6 +109,7 @@ class SarsaLambda {
     check_unit_interval(rates.lambda, "SarsaLambda: lambda must be in [0, 1]");
     rates_ = rates;
     rates_set_ = true;
+    if (decayed_ahead_) decay_ahead_again();  // the next line 8 uses the new γλ, as in Algorithm 3
   }
   [[nodiscard]] const LearningRates& rates() const noexcept { return rates_; }
 
@@ -130,6 +131,7 @@ class SarsaLambda {
       throw std::invalid_argument("SarsaLambda: trace cutoff must be a finite number >= 0");
     }
     cutoff_ = cutoff;
+    if (decayed_ahead_) decay_ahead_again();
   }
   [[nodiscard]] double trace_cutoff() const noexcept { return cutoff_; }
 
@@ -366,6 +368,19 @@ class SarsaLambda {
           ++k;
         }
       }
+    }
+  }
+
+  // Recomputes the fused pass's e' and dropped positions from e, for rates or a cutoff changed between end_step
+  // and continue_step (the next line 8 must use them).
+  void decay_ahead_again() noexcept {
+    const double decay = rates_.gamma * rates_.lambda;
+    const double* const values = values_[current_].data();
+    double* const next = values_[current_ ^ 1].data();
+    dropped_count_ = 0;
+    for (int k = 0; k < active_count_; ++k) {
+      next[k] = values[k] * decay;
+      if (!(next[k] >= cutoff_) || next[k] == 0.0) dropped_[static_cast<std::size_t>(dropped_count_++)] = k;
     }
   }
 
