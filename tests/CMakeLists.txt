@@ -84,8 +84,12 @@ if(EMBEVO_HAVE_MARCH_HASWELL AND embevo_cpu_has_fma)
   add_test(NAME test_math_same_bits_with_fma COMMAND ${CMAKE_COMMAND} -DFIRST=$<TARGET_FILE:math_fingerprint>
     -DSECOND=$<TARGET_FILE:math_fingerprint_haswell> -P ${CMAKE_CURRENT_SOURCE_DIR}/support/compare_outputs.cmake)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Without the embevo target (whose interface option -ffp-contract=off would come last and win): the headers
+    # only, as a user who copies them would compile them.
     add_executable(math_fingerprint_contracted support/math_fingerprint.cpp)
-    target_link_libraries(math_fingerprint_contracted PRIVATE embevo::embevo embevo_settings)
+    target_include_directories(math_fingerprint_contracted PRIVATE ${PROJECT_SOURCE_DIR}/include)
+    target_compile_features(math_fingerprint_contracted PRIVATE cxx_std_20)
+    target_link_libraries(math_fingerprint_contracted PRIVATE embevo_settings)
     target_compile_options(math_fingerprint_contracted PRIVATE -march=haswell -ffp-contract=fast)
     add_test(NAME test_math_contraction_changes_bits COMMAND ${CMAKE_COMMAND}
       -DFIRST=$<TARGET_FILE:math_fingerprint> -DSECOND=$<TARGET_FILE:math_fingerprint_contracted>
