@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""Prints the constant tables of include/embevo/math/elementary.hpp (exact arithmetic with the decimal module).
+"""Prints the constant tables of include/embevo/math/elementary.hpp (exact arithmetic with the decimal module) and
+the ziggurat's r and v (include/embevo/random/distributions.hpp).
 
 Each value v is written as a pair of doubles (hi, lo): hi = v rounded to nearest, lo = (v - hi) rounded to nearest,
 so hi + lo carries about 107 bits of v. The bits of 2/pi for the large-argument reduction of sin and cos are exact
 integer arithmetic. Run: /usr/bin/python3 scripts/math_tables.py > /tmp/tables.txt, and paste.
 """
+import math
 from decimal import Decimal, getcontext
 
 getcontext().prec = 420  # far beyond the 107 bits a pair holds (and the 1,300 bits of 2/pi below use integers)
@@ -90,13 +92,12 @@ def main():
         print(f"// {name}: {fmt(hi)} {fmt(lo)}")
     # Cody-Waite pieces: pi/2 = P1 + P2 + P3 with P1, P2 of 33 bits; ln2/128 = L1 + L2 with L1 of 32 bits.
     def pieces(v, bits, count):
+        # v = p_1 + ... + p_count: each p_i but the last is the rest truncated to `bits` significant bits.
         out = []
         rest = v
         for _ in range(count - 1):
-            hi = float(rest)
-            m, e = __import__("math").frexp(hi)
-            q = round(Decimal(m) * (1 << bits)) if False else int(Decimal(rest) / Decimal(2) ** (e - bits))
-            piece = float(Decimal(q) * Decimal(2) ** (e - bits))
+            exponent = math.frexp(float(rest))[1]
+            piece = float(int(rest / Decimal(2) ** (exponent - bits)) * Decimal(2) ** (exponent - bits))
             out.append(piece)
             rest -= Decimal(piece)
         out.append(float(rest))
@@ -104,6 +105,35 @@ def main():
     print("// pi/2 pieces (33, 33, 33, 53 bits):", " ".join(fmt(p) for p in pieces(PI / 2, 33, 4)))
     print("// ln2/128 pieces (32, 53 bits):", " ".join(fmt(p) for p in pieces(LN2 / 128, 32, 2)))
     print("// ln2 pieces (32, 53 bits):", " ".join(fmt(p) for p in pieces(LN2, 32, 2)))
+    ziggurat_constants()
+
+
+def ziggurat_constants(layers=256):
+    # The ziggurat's r (include/embevo/random/distributions.hpp): the root, by bisection, for which the recursion
+    # x_{i+1} = f^-1(v / x_i + f(x_i)), f(x) = exp(-x^2/2), v = r f(r) + integral_r^inf f, leaves a top box
+    # [0, x_{N-1}] x [f(x_{N-1}), 1] of area v. Double precision suffices: r to about 1e-16.
+    f = lambda x: math.exp(-x * x / 2)
+    tail = lambda r: math.sqrt(math.pi / 2) * math.erfc(r / math.sqrt(2))
+
+    def top_excess(r):
+        v = r * f(r) + tail(r)
+        x = r
+        for _ in range(1, layers - 1):
+            y = v / x + f(x)
+            if y >= 1:
+                return -1.0
+            x = math.sqrt(-2 * math.log(y))
+        return x * (1 - f(x)) - v
+
+    lo, hi = 3.0, 4.0
+    for _ in range(200):
+        mid = (lo + hi) / 2
+        if top_excess(mid) < 0:
+            lo = mid
+        else:
+            hi = mid
+    r = (lo + hi) / 2
+    print(f"// ziggurat ({layers} layers): r = {fmt(r)} ({r!r}), v = {fmt(r * f(r) + tail(r))}")
 
 
 main()

@@ -85,12 +85,12 @@ namespace detail {
 // standard normal density's unnormalized f(x) = exp(-x^2/2), with 256 layers of equal area v: layer 0 is the
 // rectangle [0, r] x [0, f(r)] plus the tail x > r; layer i = 1 .. 255 the box [0, x_i] x [f(x_i), f(x_{i+1})],
 // with x_1 = r, x_{i+1} = f^-1(v / x_i + f(x_i)) and x_256 = 0 (the top box ends at f = 1). r is the root that
-// closes the recursion (found by bisection, scripts/math_tables.py's method; tests/random/distributions.cpp checks
+// closes the recursion (found by bisection in scripts/math_tables.py; tests/random/distributions.cpp checks
 // that every layer has area v and that the recursion ends at 0). The tables are computed at compile time with
 // embevo::math's exp and log and a constexpr square root, so they are the same bits on every compiler.
 struct Ziggurat {
   static constexpr int layers = 256;
-  static constexpr double r = 0x1.d3bb48209ad34p+1;  // 3.6541528853610088
+  static constexpr double r = 0x1.d3bb48209ad34p+1;  // 3.6541528853610092 (Marsaglia & Tsang: 3.6541528853610088)
   static constexpr double v = 0x1.43016a5a4372ap-8;  // r f(r) + integral_r^inf f = 0.0049286732339746...
   // x[i]: the right edge of layer i (x[0] = v / f(r), layer 0's width as a rectangle of area v); x[256] = 0.
   std::array<double, layers + 1> x{};
