@@ -4,8 +4,9 @@
 #
 # Usage: scripts/sensitivity.sh [--base PRESET] [--runs N] [--generations G] [--seed S] [--stage singles|combos|all]
 #                               [--out DIR] [--only NAME[,NAME...]]
-#   --base      the model every variant changes: a preset of examples/survival/presets/ (default: paper, the
-#               chosen defaults; stop_contacts is the first model). Variants are JSON overrides merged over it.
+#   --base      the model every variant changes: a preset of examples/survival/presets/ by name, or a JSON file
+#               (default: paper, the chosen defaults; first_model is the first model). Variants are JSON overrides
+#               merged over it.
 #   --runs, --generations, --seed   per variant and scheme (default 8 x 150, seed 7)
 #   --stage     singles: each reading alone; combos: the combinations below; all (default): both
 #   --only      run just these variants (names as in the lists below)
@@ -36,6 +37,7 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 preset="$root/examples/survival/presets/$base.json"
+[[ -f $base ]] && preset=$base
 [[ -f $preset ]] || { echo "sensitivity.sh: no preset $preset" >&2; exit 2; }
 
 build="$root/build"
