@@ -55,6 +55,45 @@ def pearson(xs, ys):
     return sxy / math.sqrt(sxx * syy) if sxx > 0 and syy > 0 else float("nan")
 
 
+def incomplete_beta(a, b, x):
+    """The regularized incomplete beta function I_x(a, b), by its continued fraction (Lentz's method)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    if x > (a + 1.0) / (a + b + 2.0):
+        return 1.0 - incomplete_beta(b, a, 1.0 - x)
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log(1.0 - x)) / a
+    tiny = 1e-300
+    f, c, d = 1.0, 1.0, 0.0
+    for i in range(400):
+        m = i // 2
+        if i == 0:
+            numerator = 1.0
+        elif i % 2 == 0:
+            numerator = (m * (b - m) * x) / ((a + 2.0 * m - 1.0) * (a + 2.0 * m))
+        else:
+            numerator = -((a + m) * (a + b + m) * x) / ((a + 2.0 * m) * (a + 2.0 * m + 1.0))
+        d = 1.0 + numerator * d
+        d = tiny if abs(d) < tiny else d
+        d = 1.0 / d
+        c = 1.0 + numerator / c
+        c = tiny if abs(c) < tiny else c
+        f *= c * d
+        if abs(1.0 - c * d) < 1e-15:
+            break
+    return front * (f - 1.0)
+
+
+def pearson_p_value(r, n):
+    """Two-sided p-value of a Pearson correlation r over n points (t = r sqrt((n - 2) / (1 - r^2)), n - 2 df)."""
+    if n < 3 or not abs(r) < 1.0:
+        return float("nan") if n < 3 else 0.0
+    df = n - 2
+    t = r * math.sqrt(df / (1.0 - r * r))
+    return incomplete_beta(df / 2.0, 0.5, df / (df + t * t))
+
+
 def stable_generation(series, fraction=0.95, window=10):
     """First generation after which the 10-generation moving mean stays above `fraction` of the final level."""
     gens = sorted(series)
@@ -137,8 +176,8 @@ def main():
     final = [r for r in rows if r["selection"] == s and int(r["generation"]) == last]
     r = pearson([float(x["lambda_mean"]) for x in final], [float(x["matings_mean"]) for x in final])
     mat = [float(x["matings_mean"]) for x in final]
-    lines.append("| correlation of run-mean λ and matings, last generation | r = −0.68 (p = 0.0009) | r = %.2f over %d runs |"
-                 % (r, len(final)))
+    lines.append("| correlation of run-mean λ and matings, last generation | r = −0.68 (p = 0.0009) | r = %.2f (p = %.2g) over %d runs |"
+                 % (r, pearson_p_value(r, len(final)), len(final)))
     lines.append("| matings per agent, last generation, range over runs | 8.1 to 12.4 | %.1f to %.1f |" % (min(mat), max(mat)))
 
     fig5 = os.path.join(out, "analysis", "fig5_selection_policy.csv")

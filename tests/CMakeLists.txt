@@ -62,3 +62,9 @@ add_test(NAME packaging_fetchcontent COMMAND ${CMAKE_CTEST_COMMAND}
   --test-command consumer)
 set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
 set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)
+
+# The analysis scripts (scripts/*.py) on hand-made inputs, with Debian's python3 (standard library only).
+find_program(EMBEVO_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(EMBEVO_DEBIAN_PYTHON)
+  add_test(NAME test_analysis_scripts COMMAND ${EMBEVO_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_analysis_scripts.py)
+endif()

@@ -1,0 +1,77 @@
+#!/usr/bin/python3
+"""Tests of the analysis scripts (scripts/screen_table.py, scripts/compare_with_paper.py) on hand-made inputs
+with hand-computed answers. Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3."""
+import csv
+import importlib.util
+import io
+import math
+import os
+import sys
+import tempfile
+from contextlib import redirect_stdout
+
+root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def load(name):
+    spec = importlib.util.spec_from_file_location(name, os.path.join(root, "scripts", name + ".py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+
+
+def close(a, b, tol=1e-9):
+    return abs(a - b) <= tol
+
+
+screen = load("screen_table")
+compare = load("compare_with_paper")
+
+# Two runs of 12 generations: run 0 has reproductive matings 0.1 g, run 1 0.1 g + 0.2; batteries 2 g and 2 g + 4.
+# The mean over runs of reproductive matings is 0.1 g + 0.1: first >= 0.5 at g = 4. Window 3..12 at G = 12:
+# run 0 mean 0.1 * 7.5 = 0.75, run 1 0.95: mean 0.85, SE = stdev(0.75, 0.95) / sqrt(2) = 0.1.
+header = ["run", "selection", "generation", "reproductive_matings_mean", "matings_mean", "batteries_mean", "tau_median"]
+with tempfile.TemporaryDirectory() as d:
+    with open(os.path.join(d, "generations.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for run in (0, 1):
+            for g in range(1, 13):
+                w.writerow([run, "embodied", g, 0.1 * g + 0.2 * run, 0.1 * g + 0.2 * run + 1, 2 * g + 4 * run,
+                            0.01 * run])
+    rows = screen.read_rows(os.path.join(d, "generations.csv"))
+    repro = screen.per_run_series(rows, "embodied", "reproductive_matings_mean")
+    curve = screen.mean_over_runs(repro)
+    check(screen.first_at_least(curve, 0.5) == 4, "sustainable generation")
+    m, se = screen.window_stats(repro, 12)
+    check(close(m, 0.85) and close(se, 0.1), "window mean and standard error: %r %r" % (m, se))
+    batteries = screen.per_run_series(rows, "embodied", "batteries_mean")
+    m, se = screen.window_stats(batteries, 12)
+    check(close(m, 2 * 7.5 + 2) and close(se, 2.0), "batteries window: %r %r" % (m, se))
+    tau = screen.per_run_series(rows, "embodied", "tau_median")
+    check(close(screen.tau_median(tau, 12), 0.005), "tau median over runs")
+    out = io.StringIO()
+    with redirect_stdout(out):
+        screen.main(["--generations", "12", "--markdown", "x=" + d])
+    check("| x | embodied | 2 | 4 |" in out.getvalue(), "the table's row: " + out.getvalue())
+
+# Pearson: r of a perfect line is 1; the p-value of r = -0.68 over 20 points is 0.00097 (the paper: 0.0009).
+check(close(compare.pearson([1, 2, 3], [2, 4, 6]), 1.0), "pearson of a line")
+check(close(compare.pearson_p_value(-0.68, 20), 0.000971, 2e-6), "p of r = -0.68, n = 20")
+check(close(compare.pearson_p_value(0.0, 12), 1.0), "p of r = 0")
+# I_x(1, 1) = x; I_x(a, 1) = x^a.
+check(close(compare.incomplete_beta(1, 1, 0.3), 0.3), "I_0.3(1, 1)")
+check(close(compare.incomplete_beta(3, 1, 0.5), 0.125), "I_0.5(3, 1)")
+
+if failures:
+    print("FAILED:\n  " + "\n  ".join(failures))
+    sys.exit(1)
+print("all analysis-script checks passed")
