@@ -99,3 +99,9 @@ if(EMBEVO_HAVE_MARCH_HASWELL AND embevo_cpu_has_fma)
 else()
   message(STATUS "embevo: no -march=haswell build of the math fingerprint (compiler or CPU without FMA/AVX2)")
 endif()
+
+# The analysis scripts (scripts/*.py) on hand-made inputs, with Debian's python3 (standard library only).
+find_program(EMBEVO_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(EMBEVO_DEBIAN_PYTHON)
+  add_test(NAME test_analysis_scripts COMMAND ${EMBEVO_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_analysis_scripts.py)
+endif()

@@ -13,7 +13,8 @@
 #   analyze:  on the survival --threads 1 output.
 
 function(embevo_add_survival_program_tests)
-  if(NOT TARGET survival OR NOT TARGET transfer OR NOT TARGET analyze)
+  if(NOT TARGET survival OR NOT TARGET transfer OR NOT TARGET analyze OR NOT TARGET bounds OR
+     NOT TARGET learning_curves)
     return()
   endif()
   set(script "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/compare_outputs.cmake")
@@ -113,6 +114,51 @@ function(embevo_add_survival_program_tests)
     COMMAND ${CMAKE_COMMAND} -DMODE=csv "-DFILE=${dir}/transfer/transfer.csv" -DLINES=9
       "-DHEADER_PREFIX=run,trial,robot,shaping,matings,batteries,steps_lived" -P ${script})
   set_tests_properties(transfer_program_csv PROPERTIES FIXTURES_REQUIRED transfer_program_out)
+
+  # transfer's golden output (docs/RESULTS.md's transfer test in small): 2 runs of 5 + 5 generations, 5 test
+  # lifetimes per condition. It covers matings in both conditions, early deaths and full lifetimes. Written with
+  # 2 threads and with 1: transfer.csv and config.json must not depend on the thread count, and must be the
+  # stored ones (a change of the model regenerates them: EMBEVO_UPDATE_GOLDEN=1 ctest -R transfer_golden).
+  set(transfer_golden "--runs|2|--trials|5|--phase1|5|--phase2|5|--seed|1|--quiet")
+  foreach(threads 1 2)
+    add_test(NAME transfer_golden_threads${threads}
+      COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:transfer>"
+        "-DARGS=${transfer_golden}|--threads|${threads}|--out|${dir}/transfer_golden${threads}"
+        "-DCLEAN=${dir}/transfer_golden${threads}" "-DOUT=${dir}/transfer_golden${threads}"
+        "-DEXPECT_FILES=config.json|transfer.csv|transfer_summary.json" -P ${script})
+    set_tests_properties(transfer_golden_threads${threads} PROPERTIES FIXTURES_SETUP transfer_golden_out${threads})
+    add_test(NAME transfer_golden_output_threads${threads}
+      COMMAND ${CMAKE_COMMAND} -DMODE=golden "-DOUT=${dir}/transfer_golden${threads}"
+        "-DGOLDEN=${CMAKE_CURRENT_FUNCTION_LIST_DIR}/golden/transfer" "-DFILES=transfer.csv|config.json" -P ${script})
+    set_tests_properties(transfer_golden_output_threads${threads} PROPERTIES
+      FIXTURES_REQUIRED transfer_golden_out${threads})
+  endforeach()
+
+  # bounds: 2 controllers x 3 lifetimes x 4 robots = 24 rows; learning_curves on a saved population of the
+  # survival run: 1200 steps in bins of 300 = 4 rows.
+  add_test(NAME bounds_program
+    COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:bounds>"
+      "-DARGS=--lifetimes|3|--controllers|oracle_forager,oracle_mater|--threads|2|--quiet|--out|${dir}/bounds"
+      "-DCLEAN=${dir}/bounds" "-DOUT=${dir}/bounds" "-DEXPECT_FILES=bounds.csv|bounds_summary.json" -P ${script})
+  set_tests_properties(bounds_program PROPERTIES FIXTURES_SETUP bounds_program_out)
+  add_test(NAME bounds_program_csv
+    COMMAND ${CMAKE_COMMAND} -DMODE=csv "-DFILE=${dir}/bounds/bounds.csv" -DLINES=25
+      "-DHEADER_PREFIX=controller,lifetime,robot,captures,matings" -P ${script})
+  set_tests_properties(bounds_program_csv PROPERTIES FIXTURES_REQUIRED bounds_program_out)
+  add_test(NAME bounds_program_rejects_an_unknown_controller
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:bounds>"
+      "-DARGS=--controllers|psychic|--out|${dir}/bounds_bad" "-DEXPECT_IN_STDERR=psychic"
+      "-DNOT_CREATED=${dir}/bounds_bad" -P ${script})
+  add_test(NAME learning_curves_program
+    COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:learning_curves>"
+      "-DARGS=--population|${dir}/threads1/populations/embodied_run000_gen0002.json|--agents|3|--trials|4|--bin|300|--quiet|--out|${dir}/curves"
+      "-DCLEAN=${dir}/curves" "-DOUT=${dir}/curves" "-DEXPECT_FILES=learning_curve.csv" -P ${script})
+  set_tests_properties(learning_curves_program PROPERTIES FIXTURES_REQUIRED survival_program_out1
+    FIXTURES_SETUP learning_curves_out)
+  add_test(NAME learning_curves_program_csv
+    COMMAND ${CMAKE_COMMAND} -DMODE=csv "-DFILE=${dir}/curves/learning_curve.csv" -DLINES=5
+      "-DHEADER_PREFIX=bin_start,bin_end,captures_per_bin" -P ${script})
+  set_tests_properties(learning_curves_program_csv PROPERTIES FIXTURES_REQUIRED learning_curves_out)
 
   # analyze on the survival output: 2 schemes x 2 saved generations = 4 (selection, generation) groups.
   add_test(NAME analyze_program
