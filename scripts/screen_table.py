@@ -10,7 +10,11 @@ For each DIR/generations.csv and each selection scheme in it:
                 moving mean never falls below 0.5 again;
   at each G     reproductive matings, matings and batteries per agent: per run the mean over generations
                 G-9..G, then the mean over runs +- its standard error (std over runs / sqrt(runs));
-  tau           the median over runs of the per-run mean of tau_median over generations G-9..G, at the last G.
+  tau           the median over runs of the per-run mean of tau_median over generations G-9..G, at the last G;
+  D             the distance to Figure 4 of the calibration rule (docs/RESULTS.md): over both schemes,
+                |sustainable - 5 (embodied) or 10 (centralized)| / target + |repro_100 - 7| / 7
+                + |batteries_100 - 42| / 42 + |batteries_150 - 42| / 42 (a scheme never sustainable counts its last
+                generation); given on each row of a variant that has both schemes, 100 and 150 among the G.
 Standard library only (Debian's /usr/bin/python3).
 """
 import csv
@@ -119,13 +123,16 @@ def main(argv):
     header = ["variant", "selection", "runs", "sustainable", "sustained"]
     for g in generations:
         header += [f"repro {g}", f"matings {g}", f"batteries {g}"]
-    header += [f"tau median {generations[-1]}"]
+    header += [f"tau median {generations[-1]}", "D"]
+    targets = {"embodied": 5.0, "centralized": 10.0}
     lines = []
     for name, folder in variants:
         try:
             rows = read_rows(f"{folder}/generations.csv")
         except OSError as e:
             sys.exit(f"screen_table.py: {folder}/generations.csv: {e.strerror}")
+        terms = []
+        variant_lines = []
         for selection in sorted({r["selection"] for r in rows}):
             repro = per_run_series(rows, selection, "reproductive_matings_mean")
             matings = per_run_series(rows, selection, "matings_mean")
@@ -139,7 +146,19 @@ def main(argv):
                          fmt(*window_stats(batteries, g), digits=1)]
             t = tau_median(tau, generations[-1])
             line += ["-" if t is None else f"{t:.4f}"]
-            lines.append(line)
+            variant_lines.append(line)
+            if selection in targets and 100 in generations and 150 in generations:
+                sustainable = first_at_least(curve, 0.5) or max(curve)
+                r100 = window_stats(repro, 100)[0]
+                b100 = window_stats(batteries, 100)[0]
+                b150 = window_stats(batteries, 150)[0]
+                if None not in (r100, b100, b150):
+                    target = targets[selection]
+                    terms.append(abs(sustainable - target) / target + abs(r100 - 7.0) / 7.0 +
+                                 abs(b100 - 42.0) / 42.0 + abs(b150 - 42.0) / 42.0)
+        d = f"{sum(terms):.2f}" if len(terms) == 2 else "-"
+        for line in variant_lines:
+            lines.append(line + [d])
     if markdown:
         print("| " + " | ".join(header) + " |")
         print("|" + "---|" * len(header))
