@@ -24,8 +24,8 @@ int main() {
     auto s = coder.active(embevo::FeatureState<1>::continuous({x}));  // I_s of the start state
     int t = 0;
     for (; t < 1000; ++t) {
-      // Algorithm 3 lines 2-13: a new episode restarts the traces; later steps continue from the last s'.
-      const int a = learner.begin_step(/*restart*/ t == 0, s, /*phi(s)*/ 0.0, rng);
+      // Algorithm 3 lines 2-13: an episode's first step restarts (e <- 0, observe s), the others continue from s'.
+      const int a = t == 0 ? learner.restart(s, /*phi(s)*/ 0.0, rng) : learner.continue_step();
       x = std::clamp(x + (a == 1 ? 0.05 : -0.05), 0.0, 1.0);           // line 14: execute a
       if (x >= 1.0 - 1e-9) {
         learner.end_episode(/*r*/ 1.0);                               // terminal: Q(s', .) = 0
