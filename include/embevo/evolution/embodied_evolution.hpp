@@ -362,7 +362,7 @@ class EmbodiedEvolution {
     return p >= 0 && p < num_robots_ && p != r && slots_[static_cast<std::size_t>(p)].agent != nullptr;
   }
 
-  [[noreturn]] void throw_bad_outcome(int r, const StepOutcome& out) const {
+  [[noreturn, gnu::cold, gnu::noinline]] void throw_bad_outcome(int r, const StepOutcome& out) const {
     const std::string where = "EmbodiedEvolution: the world's step reported for robot " + std::to_string(r) + " ";
     if (std::isnan(out.energy_delta)) throw std::logic_error(where + "a NaN energy_delta");
     const int p = out.mating_partner;

@@ -7,7 +7,7 @@
 // their initial ranges" (bounds). Random genotypes are drawn in Algorithm 1 lines 1 and 21.
 #pragma once
 
-#include <embevo/evolution/config.hpp>
+#include <embevo/detail/format.hpp>
 #include <embevo/random/distributions.hpp>
 
 #include <cassert>
