@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
         const std::size_t l = j % static_cast<std::size_t>(lifetimes);
         try {
           tallies[c][l] = survival::bounds::controlled_lifetime(
-              config, controllers[c], steps, embevo::derive_seed(config.run.seed, static_cast<std::uint64_t>(l)));
+              config, controllers[c], steps, survival::lifetime_seed(config.run.seed, static_cast<int>(l)));
         } catch (...) {
           std::lock_guard<std::mutex> guard(lock);
           if (!failure) failure = std::current_exception();

@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
           for (int r = 0; r < robots; ++r) {
             genotypes.push_back(file.genotypes[static_cast<std::size_t>(r * per_robot + k % per_robot)]);
           }
-          survival::SurvivalWorld world(config, layout, embevo::derive_seed(config.run.seed, static_cast<std::uint64_t>(k)));
+          survival::SurvivalWorld world(config, layout, survival::lifetime_seed(config.run.seed, k));
           Bins b{std::vector<double>(static_cast<std::size_t>(bins)), std::vector<double>(static_cast<std::size_t>(bins)),
                  std::vector<double>(static_cast<std::size_t>(bins))};
           embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes),

@@ -110,7 +110,7 @@ TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::
   survival::SurvivalConfig c2 = small;
   c2.evolution.generations = phase2;
   c2.run.save_every = 0;
-  t.phase2 = survival::run_evolution_from_seed(c2, run, embevo::derive_seed(t.seed, 2), nullptr, carried);
+  t.phase2 = survival::run_evolution_from_seed(c2, run, survival::transfer_phase2_seed(t.seed), nullptr, carried);
   // The best individual of each subpopulation in phase 2's last generation.
   const survival::SavedPopulation& last = t.phase2.populations.back();
   for (int r = 0; r < small.robots; ++r) {
@@ -119,7 +119,7 @@ TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::
   }
   // Phase 3: test lifetimes, the same world seeds with and without shaping.
   for (int trial = 0; trial < trials; ++trial) {
-    const std::uint64_t seed3 = embevo::derive_seed(embevo::derive_seed(t.seed, 3), static_cast<std::uint64_t>(trial));
+    const std::uint64_t seed3 = survival::transfer_trial_seed(t.seed, trial);
     t.with_shaping.push_back(test_lifetime(c2, layout, t.best, true, seed3));
     t.without_shaping.push_back(test_lifetime(c2, layout, t.best, false, seed3));
   }

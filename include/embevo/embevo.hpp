@@ -8,6 +8,7 @@
 
 // random/: the engine and the library's own distributions
 #include <embevo/random/distributions.hpp>
+#include <embevo/random/streams.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
 // features/: state representation, tile coding (Section 3.3) and RBF potentials (Eq. 9-10)
@@ -35,4 +36,5 @@
 #include <embevo/evolution/observer.hpp>
 #include <embevo/evolution/offspring_list.hpp>
 #include <embevo/evolution/reproduction_condition.hpp>
+#include <embevo/evolution/streams.hpp>
 #include <embevo/evolution/world.hpp>

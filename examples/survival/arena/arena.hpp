@@ -14,7 +14,8 @@
 // No robot is favoured: the movement and capture orders are fresh random permutations every step, and mating
 // initiators are processed in random order. Each robot has its own random stream (its camera's noise; the
 // survival task also draws its agents' action selection from it, robot_rng()); the arena has one more for the
-// orders and the battery relocation. Nothing here allocates after construction.
+// orders and the battery relocation (both derived from the arena's seed: arena/random_streams.hpp). Nothing here
+// allocates after construction.
 #pragma once
 
 #include "survival/arena/batteries.hpp"
@@ -23,6 +24,7 @@
 #include "survival/arena/mating.hpp"
 #include "survival/arena/motion.hpp"
 #include "survival/arena/perception.hpp"
+#include "survival/arena/random_streams.hpp"
 #include "survival/arena/vision.hpp"
 
 #include <embevo/random/distributions.hpp>
@@ -48,10 +50,6 @@ struct ArenaSetup {
   MatingTargetRule mating_target = MatingTargetRule::face_first;  // what the robot memory follows (perception.hpp)
 };
 
-// The random stream indices a seed is split into: robot r's stream is derive_seed(seed, r), the arena's own
-// derive_seed(seed, arena_stream_index).
-inline constexpr std::uint64_t arena_stream_index = kMaxRobots;
-
 class Arena {
  public:
   // Places the robots (uniform free poses) and the packs (batteries.hpp) from the arena's stream, then takes a
@@ -60,10 +58,8 @@ class Arena {
       : setup_(validated(setup)),
         vision_(setup.vision),
         num_robots_(setup.robots),
-        world_rng_(embevo::derive_seed(seed, arena_stream_index)) {
-    for (int r = 0; r < num_robots_; ++r) {
-      robot_rng_[index(r)] = embevo::Rng(embevo::derive_seed(seed, static_cast<std::uint64_t>(r)));
-    }
+        world_rng_(arena_layout_seed(seed)) {
+    for (int r = 0; r < num_robots_; ++r) robot_rng_[index(r)] = embevo::Rng(arena_robot_seed(seed, r));
     idle_arc_ = CommandArc(WheelCommand{}, setup_.robot.wheel_base, setup_.arena.step_seconds);
     arcs_.fill(&idle_arc_);
     direction_bits_.fill(~std::uint64_t{0});  // a NaN's bits, which no heading has: nothing computed yet

@@ -3,6 +3,7 @@
 // behind Figures 5-7 and 9.
 #pragma once
 
+#include "survival/arena/random_streams.hpp"
 #include "survival/config/survival_config.hpp"
 #include "survival/task/survival_world.hpp"
 
@@ -209,13 +210,7 @@ class RunRecorder {
   std::map<int, Pending> pending_;
 };
 
-// The seeds of run k: the run's own seed from the master seed, then one stream for the world and one for
-// the scheduler, so that a run depends on (seed, k) only.
-inline std::uint64_t run_seed(std::uint64_t master, int run) {
-  return embevo::derive_seed(master, static_cast<std::uint64_t>(run));
-}
-inline std::uint64_t world_seed(std::uint64_t run_seed_value) { return embevo::derive_seed(run_seed_value, 0); }
-inline std::uint64_t evolution_seed(std::uint64_t run_seed_value) { return embevo::derive_seed(run_seed_value, 1); }
+// The seeds of run k (run_seed, then world_seed and evolution_seed) are in arena/random_streams.hpp.
 
 // Runs one evolutionary run to its last generation from the run's own seed `seed` (the world's and the scheduler's
 // seeds are derived from it). The first generation is random (Algorithm 1 line 1) unless `initial_population`

@@ -48,6 +48,7 @@
 #include <embevo/evolution/observer.hpp>
 #include <embevo/evolution/offspring_list.hpp>
 #include <embevo/evolution/reproduction_condition.hpp>
+#include <embevo/evolution/streams.hpp>
 #include <embevo/evolution/world.hpp>
 #include <embevo/random/distributions.hpp>
 #include <embevo/random/xoshiro256.hpp>
@@ -66,10 +67,6 @@
 namespace embevo {
 
 // SelectionScheme, EmbodiedEvolutionConfig and validate(config, robots, genes) are in config.hpp.
-
-// The seed index of the global random stream (initial genotypes and centralized selection); robot r's stream
-// is derive_seed(seed, r). Far outside any robot index.
-inline constexpr std::uint64_t evolution_global_stream_index = std::uint64_t{1} << 32;
 
 // What a finished run leaves (EmbodiedEvolution::run): the evolved population, as pagmo's evolve returns the
 // population, and the run's counters.
@@ -98,8 +95,9 @@ class EmbodiedEvolution {
 
   // Draws the initial genotypes (Algorithm 1 line 1) from the global stream, allocates N_sub x N_va agents
   // with world.make_agent({r, n}) (robot-major: robot 0's agents 0..N_va-1 first) and starts generation 0 in every
-  // robot (world.begin_generation(r, 0) if the world has it, then begin_lifetime for each agent). The world must
-  // outlive the scheduler. Throws InvalidField (a std::invalid_argument, config.hpp) for an invalid configuration:
+  // robot (world.begin_generation(r, 0) if the world has it, then begin_lifetime for each agent). The engines come
+  // from `seed` in the scheduler's own stream domains (streams.hpp). The world must outlive the scheduler. Throws
+  // InvalidField (a std::invalid_argument, config.hpp) for an invalid configuration:
   // validate(config, world.num_robots(), layout.size()).
   EmbodiedEvolution(World& world, GenotypeLayout layout, EmbodiedEvolutionConfig config, std::uint64_t seed,
                     Reproduction reproduction = {}, Observer observer = {})
@@ -110,7 +108,7 @@ class EmbodiedEvolution {
         reproduction_(std::move(reproduction)),
         report_(config_.generations, std::move(observer)),
         num_robots_(static_cast<int>(world.num_robots())),
-        global_rng_(derive_seed(seed, evolution_global_stream_index)) {
+        global_rng_(evolution_streams::global_seed(seed)) {
     const int n_va = config_.num_virtual_agents;
     const auto total = static_cast<std::size_t>(num_robots_) * static_cast<std::size_t>(n_va);
 
@@ -131,7 +129,7 @@ class EmbodiedEvolution {
     offspring_.resize(static_cast<std::size_t>(num_robots_));
     slots_.resize(static_cast<std::size_t>(num_robots_));
     for (int r = 0; r < num_robots_; ++r) {
-      robot(r).rng = Rng(derive_seed(seed, static_cast<std::uint64_t>(r)));
+      robot(r).rng = Rng(evolution_streams::robot_seed(seed, r));
       if (config_.selection == SelectionScheme::embodied) {
         offspring_[static_cast<std::size_t>(r)].reserve(static_cast<std::size_t>(4 * n_va));
       }

@@ -128,7 +128,10 @@ TEST_CASE("bounds: a camera forager with the escape turns away after a blocked s
   Arena arena(arena_setup(exact(1)), 6);
   arena.mutable_poses()[0] = {{2.39, 1.0}, 0.0};
   park(arena, 0);
-  arena.refresh_senses();
+  // Nothing in view for longer than the memory (3 steps): whatever the random initial pose saw is forgotten.
+  for (int k = 0; k <= TargetMemory::paper_memory_length; ++k) arena.refresh_senses();
+  REQUIRE_FALSE(arena.percept(0).battery.visible);
+  REQUIRE(arena.battery_memory(0).special_state() == not_visible::not_seen);
   CameraForager camera(true, true, 0.0);
   embevo::Rng rng(1);
   CHECK(camera.choose(arena, 0, {}, rng).action == forage::ahead);

@@ -13,6 +13,7 @@
 
 #include <embevo/evolution/embodied_evolution.hpp>
 #include <embevo/evolution/genotype.hpp>
+#include <embevo/random/streams.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
 #include <catch2/catch.hpp>
@@ -195,9 +196,11 @@ TEST_CASE("run_evolution: one row per generation, values in range, the right pop
     }
 
     // Generation 1 is the initial random population of Algorithm 1 line 1: N_sub x N_va genotypes from the
-    // scheduler's global stream, robot-major, seeded as run_seed -> evolution_seed documents.
-    embevo::Rng global(
-        embevo::derive_seed(evolution_seed(run_seed(c.run.seed, 0)), embevo::evolution_global_stream_index));
+    // scheduler's global stream, robot-major, seeded as arena/random_streams.hpp and evolution/streams.hpp
+    // document: master -> run 0 (survival.run) -> scheduler (survival.evolution) -> global (embevo.evolution.global).
+    const std::uint64_t run0 = embevo::stream_seed(c.run.seed, embevo::stream_domain("survival.run"), 0);
+    const std::uint64_t scheduler = embevo::stream_seed(run0, embevo::stream_domain("survival.evolution"));
+    embevo::Rng global(embevo::stream_seed(scheduler, embevo::stream_domain("embevo.evolution.global")));
     for (std::size_t i = 0; i < r.populations[0].genotypes.size(); ++i) {
       CHECK(r.populations[0].genotypes[i] == layout.random(global));
     }
