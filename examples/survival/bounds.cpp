@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     const auto options =
         survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
           if (flag == "--lifetimes") {
-            lifetimes = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 10000000));
+            lifetimes = static_cast<int>(survival::parse_integer(flag, value(), 1, 10000000));
           } else if (flag == "--controllers") {
             names = split(value());
           } else {

@@ -57,9 +57,9 @@ int main(int argc, char** argv) {
           if (flag == "--population") {
             population = value();
           } else if (flag == "--trials") {
-            trials = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 10000000));
+            trials = static_cast<int>(survival::parse_integer(flag, value(), 1, 10000000));
           } else if (flag == "--bin") {
-            bin = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 10000000));
+            bin = static_cast<int>(survival::parse_integer(flag, value(), 1, 10000000));
           } else {
             return false;
           }

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     survival::parse_command_line(argc, argv, config, "usage: scene [--steps N] [--seed S] [--config FILE] [--file F]\n",
                                  [&](const std::string& flag, auto&& value) {
                                    if (flag == "--steps") {
-                                     steps = survival::detail::parse_integer(flag, value(), 0, 1000000000);
+                                     steps = survival::parse_integer(flag, value(), 0, 1000000000);
                                    } else if (flag == "--file") {
                                      file = value();
                                    } else {

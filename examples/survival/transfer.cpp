@@ -144,9 +144,9 @@ int main(int argc, char** argv) {
     int phase2 = 100;
     int trials = 100;
     const auto options = survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
-      if (flag == "--phase1") phase1 = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
-      else if (flag == "--phase2") phase2 = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
-      else if (flag == "--trials") trials = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
+      if (flag == "--phase1") phase1 = static_cast<int>(survival::parse_integer(flag, value(), 1, 100000000));
+      else if (flag == "--phase2") phase2 = static_cast<int>(survival::parse_integer(flag, value(), 1, 100000000));
+      else if (flag == "--trials") trials = static_cast<int>(survival::parse_integer(flag, value(), 1, 100000000));
       else return false;
       return true;
     });

@@ -45,8 +45,8 @@ inline void merge_config_file(SurvivalConfig& config, const std::string& file) {
   }
 }
 
-namespace detail {
-
+// The integer value `text` of command-line flag `flag`, for the programs' own flags too. Throws ConfigError
+// (one line naming the flag and the range) unless it is a whole decimal integer in [lo, hi].
 inline long long parse_integer(std::string_view flag, const std::string& text, long long lo, long long hi) {
   char* end = nullptr;
   errno = 0;
@@ -57,6 +57,8 @@ inline long long parse_integer(std::string_view flag, const std::string& text, l
   }
   return v;
 }
+
+namespace detail {
 
 inline std::uint64_t parse_seed(const std::string& text) {
   char* end = nullptr;
@@ -110,11 +112,11 @@ CommonOptions parse_command_line(int argc, char** argv, SurvivalConfig& config, 
   }
   if (!options.config_file.empty()) merge_config_file(config, options.config_file);
   for (const auto& [flag, text] : knobs) {
-    if (flag == "--generations") config.evolution.generations = static_cast<int>(detail::parse_integer(flag, text, 1, 100000000));
-    if (flag == "--runs") config.run.runs = static_cast<int>(detail::parse_integer(flag, text, 1, 1000000));
-    if (flag == "--threads") config.run.threads = static_cast<int>(detail::parse_integer(flag, text, 1, 1024));
-    if (flag == "--save-every") config.run.save_every = static_cast<int>(detail::parse_integer(flag, text, 0, 100000000));
-    if (flag == "--agents") config.evolution.num_virtual_agents = static_cast<int>(detail::parse_integer(flag, text, 1, 100000));
+    if (flag == "--generations") config.evolution.generations = static_cast<int>(parse_integer(flag, text, 1, 100000000));
+    if (flag == "--runs") config.run.runs = static_cast<int>(parse_integer(flag, text, 1, 1000000));
+    if (flag == "--threads") config.run.threads = static_cast<int>(parse_integer(flag, text, 1, 1024));
+    if (flag == "--save-every") config.run.save_every = static_cast<int>(parse_integer(flag, text, 0, 100000000));
+    if (flag == "--agents") config.evolution.num_virtual_agents = static_cast<int>(parse_integer(flag, text, 1, 100000));
     if (flag == "--seed") config.run.seed = detail::parse_seed(text);
   }
   return options;

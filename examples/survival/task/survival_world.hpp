@@ -244,14 +244,22 @@ class SurvivalWorld {
       // The module's state is needed only when it (re)starts (Algorithm 3 lines 2-7); otherwise the learner
       // continues from the s' it stored at the end of the previous step.
       if (m == foraging_module) {
-        const auto in = reinitialize ? foraging_input(r, agent) : ModuleInput<ForagingLearner>{};
-        agent.action = agent.foraging.begin_step(reinitialize, in.features, in.phi, rng);
+        if (reinitialize) {
+          const auto in = foraging_input(r, agent);
+          agent.action = agent.foraging.restart(in.features, in.phi, rng);
+        } else {
+          agent.action = agent.foraging.continue_step();
+        }
         // Section 3.3: the magnet is on whenever the foraging module runs
         arena_.command(r, foraging_arcs_[static_cast<std::size_t>(agent.action)], true, false, receptive);
       } else {
-        const auto in = reinitialize ? mating_input(r, agent) : ModuleInput<MatingLearner>{};
         if (masked) agent.mating.set_allowed_actions(cooling ? kWithoutMatingAction : embevo::all_actions);
-        agent.action = agent.mating.begin_step(reinitialize, in.features, in.phi, rng);
+        if (reinitialize) {
+          const auto in = mating_input(r, agent);
+          agent.action = agent.mating.restart(in.features, in.phi, rng);
+        } else {
+          agent.action = agent.mating.continue_step();
+        }
         arena_.command(r, mating_arcs_[static_cast<std::size_t>(agent.action)], false, agent.action == kMatingAction,
                        receptive);
       }
