@@ -14,11 +14,15 @@ For each DIR/generations.csv and each selection scheme in it:
   D             the distance to Figure 4 of the calibration rule (docs/RESULTS.md): over both schemes,
                 |sustainable - 5 (embodied) or 10 (centralized)| / target + |repro_100 - 7| / 7
                 + |batteries_100 - 42| / 42 + |batteries_150 - 42| / 42 (a scheme never sustainable counts its last
-                generation); given on each row of a variant that has both schemes, 100 and 150 among the G.
+                generation); given on each row of a variant that has both schemes, 100 and 150 among the G;
+  bounds        when DIR/bounds/bounds_summary.json exists (the bounds program on the variant's config): the
+                oracle forager's captures and the oracle mater's matings per lifetime.
 Standard library only (Debian's /usr/bin/python3).
 """
 import csv
+import json
 import math
+import os
 import statistics
 import sys
 from collections import defaultdict
@@ -123,7 +127,7 @@ def main(argv):
     header = ["variant", "selection", "runs", "sustainable", "sustained"]
     for g in generations:
         header += [f"repro {g}", f"matings {g}", f"batteries {g}"]
-    header += [f"tau median {generations[-1]}", "D"]
+    header += [f"tau median {generations[-1]}", "D", "oracle captures", "oracle matings"]
     targets = {"embodied": 5.0, "centralized": 10.0}
     lines = []
     for name, folder in variants:
@@ -157,8 +161,17 @@ def main(argv):
                     terms.append(abs(sustainable - target) / target + abs(r100 - 7.0) / 7.0 +
                                  abs(b100 - 42.0) / 42.0 + abs(b150 - 42.0) / 42.0)
         d = f"{sum(terms):.2f}" if len(terms) == 2 else "-"
+        oracle = ["-", "-"]
+        bounds_file = os.path.join(folder, "bounds", "bounds_summary.json")
+        if os.path.exists(bounds_file):
+            with open(bounds_file) as f:
+                for c in json.load(f)["controllers"]:
+                    if c["controller"] == "oracle_forager":
+                        oracle[0] = f"{c['captures_per_lifetime']:.1f}"
+                    if c["controller"] == "oracle_mater":
+                        oracle[1] = f"{c['matings_per_lifetime']:.1f}"
         for line in variant_lines:
-            lines.append(line + [d])
+            lines.append(line + [d] + oracle)
     if markdown:
         print("| " + " | ".join(header) + " |")
         print("|" + "---|" * len(header))

@@ -11,8 +11,10 @@
 #   --stage     singles: each reading alone; combos: the combinations below; all (default): both
 #   --only      run just these variants (names as in the lists below)
 #   --out       output root (default out/sensitivity): one survival folder per variant, table.md, table.csv
-# Both selection schemes run for every variant. Runs already present (DIR/VARIANT/summary.json) are kept, so an
-# interrupted screen continues where it stopped. The table is written by scripts/screen_table.py.
+# Both selection schemes run for every variant, and the bounds program (hand-written controllers: what the
+# variant's arena allows at all) into DIR/VARIANT/bounds/. Runs already present (DIR/VARIANT/summary.json) are
+# kept, so an interrupted screen continues where it stopped. The table is written by scripts/screen_table.py,
+# with the oracle forager's captures and the oracle mater's matings per lifetime.
 # Takes about 1 core-minute per variant and scheme at 8 x 150 (2.0 M agent-steps/s).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -44,9 +46,10 @@ build="$root/build"
 if [[ ! -x $build/examples/survival ]]; then
   "$root/scripts/install-deps.sh"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" --target survival -j "$(nproc)"
+  cmake --build "$build" --target survival bounds -j "$(nproc)"
 fi
 survival="$build/examples/survival"
+bounds="$build/examples/bounds"
 
 # name|JSON override (merged over the base preset). "base" is the base model itself.
 singles=(
@@ -99,9 +102,13 @@ for entry in "${variants[@]}"; do
   if [[ -n $only && ",$only," != *",$name,"* ]]; then continue; fi
   dir="$out/$name"
   table_args+=("$name=$dir")
-  [[ -f $dir/summary.json ]] && continue
-  rm -rf "$dir"
   config="$out/$name.json"
+  if [[ -f $dir/summary.json ]]; then
+    [[ -f $dir/bounds/bounds_summary.json || ! -f $config ]] ||
+      "$bounds" --config "$config" --lifetimes 200 --seed "$seed" --threads "$(nproc)" --quiet --out "$dir/bounds"
+    continue
+  fi
+  rm -rf "$dir"
   # The base preset with the override merged over it (Debian's python3, standard library only).
   /usr/bin/python3 - "$preset" "$override" "$config" <<'EOF'
 import json, sys
@@ -115,6 +122,7 @@ EOF
   echo "== $name" >&2
   "$survival" --config "$config" --selection both --runs "$runs" --generations "$generations" --seed "$seed" \
     --threads "$(nproc)" --save-every 0 --quiet --out "$dir"
+  "$bounds" --config "$config" --lifetimes 200 --seed "$seed" --threads "$(nproc)" --quiet --out "$dir/bounds"
 done
 gens="50,100,$generations"
 [[ $generations -le 100 ]] && gens="50,$generations"
