@@ -1,18 +1,47 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages, whatever the build needs and is missing. Usage: install-deps.sh [--figures]
-# (--figures adds matplotlib for the figure script). Uses sudo when not root; does nothing when all is there.
+# [--viewer]. --figures adds matplotlib for the figure script; --viewer adds what the browser tests of the replay
+# viewer need (tests/viewer): Debian's chromium, Node.js and npm when `node` or `npm` is missing, then the npm
+# packages of tests/viewer/package-lock.json (puppeteer-core, which downloads no browser) with `npm ci`, skipped
+# when node_modules already holds that lock file's packages. Uses sudo when not root; does nothing when all is
+# there.
 set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 packages=(cmake make g++ libeigen3-dev nlohmann-json3-dev catch2)
-if [[ "${1:-}" == "--figures" ]]; then packages+=(python3 python3-matplotlib python3-numpy); fi
+viewer=0
+for option in "$@"; do
+  case "$option" in
+    --figures) packages+=(python3 python3-matplotlib python3-numpy) ;;
+    --viewer) viewer=1 ;;
+    *) echo "install-deps.sh: unknown option \"$option\" (expected --figures or --viewer)" >&2; exit 2 ;;
+  esac
+done
+if [[ $viewer -eq 1 ]]; then
+  packages+=(chromium)
+  # A Node.js from elsewhere (e.g. a newer one with its own npm) is kept: Debian's would conflict with it.
+  command -v node >/dev/null 2>&1 || packages+=(nodejs)
+  command -v npm >/dev/null 2>&1 || packages+=(npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[[ ${#missing[@]} -eq 0 ]] && exit 0
+if [[ ${#missing[@]} -gt 0 ]]; then
+  echo "installing: ${missing[*]}" >&2
+  sudo=""
+  [[ $(id -u) -ne 0 ]] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
 
-echo "installing: ${missing[*]}" >&2
-sudo=""
-[[ $(id -u) -ne 0 ]] && sudo="sudo"
-$sudo apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+if [[ $viewer -eq 1 ]]; then
+  # npm ci reinstalls from scratch; a copy of the lock file it installed tells whether node_modules is current.
+  dir="$root/tests/viewer"
+  stamp="$dir/node_modules/.embevo-installed-lock.json"
+  if ! cmp -s "$dir/package-lock.json" "$stamp" 2>/dev/null; then
+    echo "installing: npm packages of tests/viewer (npm ci)" >&2
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+    cp "$dir/package-lock.json" "$stamp"
+  fi
+fi
