@@ -101,6 +101,7 @@ class SurvivalWorld {
     for (std::size_t a = 0; a < mating_arcs_.size(); ++a) mating_arcs_[a] = arc(config_.task.mating_actions[a]);
     idle_arc_ = CommandArc(WheelCommand{}, config_.robot.wheel_base, config_.arena.step_seconds);
     direction_bits_.fill(~std::uint64_t{0});  // a NaN's bits, which no heading has: nothing computed yet
+    partner_.fill(-1);  // no mating before the first step
     for (int r = 0; r < num_robots_; ++r) {
       poses_[index(r)] = random_free_pose(std::span<const Pose>(poses_.data(), index(r)), config_.robot,
                                           config_.arena, world_rng_);
@@ -161,6 +162,15 @@ class SurvivalWorld {
   [[nodiscard]] const Coder& mating_coder() const noexcept { return mating_coder_; }
   [[nodiscard]] const Potential& foraging_potential() const noexcept { return foraging_potential_; }
   [[nodiscard]] const Potential& mating_potential() const noexcept { return mating_potential_; }
+  // The last step's commands and events of robot r (what a replay records; before the first step: none).
+  // Magnet on: the foraging module ran (Section 3.3).
+  [[nodiscard]] bool magnet_on(int r) const noexcept { return magnet_on_[index(r)] != 0; }
+  // The agent executed the mating action (0, 0): it sent a mating invitation over infrared (Section 3.3).
+  [[nodiscard]] bool initiated_mating(int r) const noexcept { return initiates_[index(r)] != 0; }
+  // Battery packs captured (0 or 1).
+  [[nodiscard]] int captures(int r) const noexcept { return captures_[index(r)]; }
+  // The robot it exchanged genotypes with (a successful mating), or -1.
+  [[nodiscard]] int mating_partner(int r) const noexcept { return partner_[index(r)]; }
   // Re-senses every robot (after a test moved robots or packs by hand).
   void refresh_senses() noexcept {
     refresh_directions();
