@@ -2,7 +2,7 @@
 // robot's pose, its controller (which lifetime, round and time-sharing, energy, module, action, death,
 // reproductive mating), its tail LED, magnet and mating invitation, its captures and mating partner, what its
 // camera reports, the state s' of the module that ran with its potential Phi(s') (Eq. 9), and the battery packs.
-// It reads the world only through its public const accessors; who controlled which robot comes from the run
+// It reads the world (and its arena) only through their public const accessors; who controlled which robot comes from the run
 // loop (ReplayController), since only the scheduler (Algorithm 1) or a test lifetime's loop knows it.
 //
 // Every lifetime seen gets its metaparameters, selector weights and its two potentials on a grid of states
@@ -16,6 +16,7 @@
 #include "survival/config/survival_config.hpp"
 #include "survival/replay/replay_format.hpp"
 #include "survival/task/survival_agent.hpp"
+#include "survival/arena/arena.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/genotype.hpp>
@@ -201,6 +202,7 @@ class ReplayRecorder {
   ReplayRobot robot_frame(const SurvivalWorld& world, int r, const ReplayController& c, std::size_t slot,
                           std::uint64_t seq) {
     const std::size_t i = static_cast<std::size_t>(r);
+    const Arena& arena = world.arena();
     ReplayRobot x;
     const Pose& pose = world.poses()[i];
     x.x = static_cast<float>(pose.position.x);
@@ -226,12 +228,12 @@ class ReplayRecorder {
       x.round = static_cast<std::uint8_t>(std::min(c.round, 255));
       x.time_sharing = static_cast<std::uint16_t>(std::min(c.time_sharing, 65535));
       x.action = static_cast<std::uint8_t>(c.agent->action);
-      if (world.magnet_on(r)) x.flags |= replay_flag::magnet;
-      if (world.initiated_mating(r)) x.flags |= replay_flag::invitation;
-      if (world.captures(r) > 0) x.flags |= replay_flag::capture;
+      if (arena.magnet_was_on(r)) x.flags |= replay_flag::magnet;
+      if (arena.initiated(r)) x.flags |= replay_flag::invitation;
+      if (arena.captured(r) > 0) x.flags |= replay_flag::capture;
       if (c.reproductive) x.flags |= replay_flag::reproductive;
       if (c.died) x.flags |= replay_flag::death;
-      x.partner = static_cast<std::int8_t>(world.mating_partner(r));
+      x.partner = static_cast<std::int8_t>(arena.partner(r));
       const bool mating = c.agent->module == mating_module;
       if (mating) x.flags |= replay_flag::mating_module;
       // The state s' the module's learner ended the step with (Algorithm 3 line 16), and the genotype's Phi(s').

@@ -132,8 +132,8 @@ TEST_CASE("every recorded field is what the world says after the step") {
       x.poses.push_back(e.world.poses()[i]);
       x.energy.push_back(e.energy[i]);
       x.led.push_back(e.world.tail_led_on(r));
-      x.magnet.push_back(e.world.magnet_on(r));
-      x.invited.push_back(e.world.initiated_mating(r));
+      x.magnet.push_back(e.world.arena().magnet_was_on(r));
+      x.invited.push_back(e.world.arena().initiated(r));
       x.module.push_back(agent.module);
       x.action.push_back(agent.action);
       x.outcome.push_back(e.slots[i].outcome);
