@@ -7,6 +7,9 @@
 #include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/replay/evolution_replay.hpp"
+#include "survival/replay/replay_format.hpp"
+#include "survival/replay/replay_request.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -18,7 +21,9 @@
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -33,6 +38,14 @@ constexpr const char* kUsage = R"(usage: survival [options]
   --save-every K    save populations every K generations (default 50; 0: only the figures' and the last)
   --out DIR         output folder (default out)
   --quiet           no progress line
+  --record FILE     also write a replay of one stretch of one run, for the viewer (docs/OUTPUTS.md); the
+                    stretch: the last 1200 steps, or
+    --record-last N              the last N world steps of the run
+    --record-generation G        generation G (1-based) of robot --record-robot R (default 0), or of it only
+    --record-time-sharing K      ... its K-th time-sharing (1-based), or
+    --record-agent N             ... the lifetime of its agent N
+    --record-run K               of run K (default 0)
+    --record-selection S         of scheme S (default: the first of --selection)
 )";
 
 nlohmann::ordered_json final_figures(const survival::RunResult& r) {
@@ -57,9 +70,13 @@ nlohmann::ordered_json final_figures(const survival::RunResult& r) {
 int main(int argc, char** argv) {
   try {
     survival::SurvivalConfig config;
-    const auto options = survival::parse_command_line(argc, argv, config, kUsage,
-                                                      [](const std::string&, auto&&) { return false; });
-    const auto jobs = survival::make_jobs(config, options.selections);
+    survival::ReplayRequest record;
+    const auto options =
+        survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
+          return survival::parse_replay_flag(flag, value, record, survival::ReplayProgram::survival);
+        });
+    survival::check_replay_request(record, config, survival::ReplayProgram::survival, options.selections);
+    auto jobs = survival::make_jobs(config, options.selections);
     // Validate the whole configuration before any output is written or long work starts: a world, the
     // scheduler (its own checks, make_agent and begin_lifetime) for each selection scheme.
     for (const auto& job : jobs) {
@@ -77,6 +94,21 @@ int main(int argc, char** argv) {
     survival::SurvivalConfig written = jobs.front().config;
     written.run.threads = survival::RunConfig{}.threads;
     survival::write_file_atomically(out / "config.json", survival::config_json(written));
+
+    // The recorded run, if any: its job carries the replay.
+    std::optional<survival::EvolutionReplay> replay;
+    survival::RunJob* recorded = nullptr;
+    if (record.enabled()) {
+      for (auto& job : jobs) {
+        const bool embodied = job.config.evolution.selection == embevo::SelectionScheme::embodied;
+        if (job.run == record.run && (embodied ? "embodied" : "centralized") == record.selection) recorded = &job;
+      }
+      replay.emplace(record, recorded->config);
+      recorded->replay = &*replay;
+      const auto folder = std::filesystem::path(record.file).parent_path();
+      if (!folder.empty()) std::filesystem::create_directories(folder, error);
+      if (error) throw survival::OutputError(folder.string() + ": cannot create the replay's folder");
+    }
 
     const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
     const auto start = std::chrono::steady_clock::now();
@@ -120,6 +152,25 @@ int main(int argc, char** argv) {
     }
     summary["final"] = finals;
     survival::write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+    if (replay) {
+      const survival::ReplayRecorder& recorder = replay->recorder();
+      if (recorder.frames() == 0) {
+        throw survival::OutputError(record.file + ": the stretch to record never ran (no replay written; the other "
+                                    "outputs are in " + out.string() + ")");
+      }
+      survival::SurvivalConfig replay_config = recorded->config;
+      replay_config.run.threads = survival::RunConfig{}.threads;  // as config.json: the same file whatever --threads
+      nlohmann::ordered_json info;
+      info["program"] = "survival";
+      info["source"] = {{"run", record.run}, {"selection", record.selection},
+                        {"seed", survival::run_seed(config.run.seed, record.run)}, {"master_seed", config.run.seed}};
+      info["stretch"] = survival::stretch_json(record.stretch);
+      info["config"] = nlohmann::ordered_json::parse(survival::config_json(replay_config));
+      const std::string bytes = survival::encode_replay(recorder.finish(std::move(info)));
+      survival::write_file_atomically(record.file, bytes);
+      std::fprintf(stderr, "survival: replay of %zu frames (%.2f MB) written to %s\n", recorder.frames(),
+                   static_cast<double>(bytes.size()) / 1e6, record.file.c_str());
+    }
     std::fprintf(stderr, "survival: %zu run(s), %lld agent-steps in %.1f s (%.2f M agent-steps/s); outputs in %s\n",
                  results.size(), static_cast<long long>(agent_steps), wall,
                  wall > 0 ? static_cast<double>(agent_steps) / wall / 1e6 : 0.0, out.string().c_str());

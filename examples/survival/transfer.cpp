@@ -8,6 +8,9 @@
 #include "survival/experiment/evolution_run.hpp"
 #include "survival/experiment/outputs.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/replay/replay_format.hpp"
+#include "survival/replay/replay_recorder.hpp"
+#include "survival/replay/replay_request.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -22,6 +25,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -36,6 +40,10 @@ constexpr const char* kUsage = R"(usage: transfer [options]
   --seed S            master seed (default 1)
   --out DIR           output folder (default out)
   --quiet             no progress output
+  --record FILE       also write a replay of one test lifetime of phase 3, for the viewer (docs/OUTPUTS.md):
+    --record-run K      of run K (default 0)
+    --record-trial T    trial T (default 0)
+    --record-shaping S  on (default) or off: the test with or without the evolved shaping rewards
 )";
 
 struct TrialResult {
@@ -63,10 +71,19 @@ int best_index(const std::vector<survival::AgentSummary>& agents, int robot) {
   return best;
 }
 
+// Records nothing: the test lifetimes that are not recorded.
+struct NoRecording {
+  void operator()(int, const survival::SurvivalWorld&, const std::vector<survival::SurvivalAgent>&,
+                  const std::vector<double>&, const std::vector<bool>&, const std::vector<TrialResult>&) const noexcept {}
+};
+
 // One test lifetime: each robot controlled by its own individual for N_ts x T_ts steps without time-sharing
-// turns (one continuous control period), Theta = 0 at the start, energy as in evolution.
+// turns (one continuous control period), Theta = 0 at the start, energy as in evolution. After each step t
+// on_step(t, world, agents, energy, alive, results so far) (a recording, or nothing).
+template <class OnStep = NoRecording>
 std::vector<TrialResult> test_lifetime(const survival::SurvivalConfig& config, const embevo::GenotypeLayout& layout,
-                                       const std::vector<embevo::Genotype>& genotypes, bool shaping, std::uint64_t seed) {
+                                       const std::vector<embevo::Genotype>& genotypes, bool shaping, std::uint64_t seed,
+                                       OnStep&& on_step = {}) {
   survival::SurvivalConfig c = config;
   c.learning.shaping = shaping;
   survival::SurvivalWorld world(c, layout, seed);
@@ -103,9 +120,38 @@ std::vector<TrialResult> test_lifetime(const survival::SurvivalConfig& config, c
       result[i].steps_lived = t + 1;
       if (energy[i] < 0) alive[i] = false;
     }
+    on_step(t, world, agents, energy, alive, result);
   }
   return result;
 }
+
+// The recording of one test lifetime: robot r is controlled by agent index[r] of phase 2's last generation
+// until it dies.
+struct TestRecording {
+  survival::ReplayRecorder* recorder;
+  const std::vector<embevo::Genotype>* genotypes;
+  std::vector<int> index;
+  int generation;
+
+  void operator()(int t, const survival::SurvivalWorld& world, const std::vector<survival::SurvivalAgent>& agents,
+                  const std::vector<double>& energy, const std::vector<bool>& alive,
+                  const std::vector<TrialResult>& result) const {
+    std::vector<survival::ReplayController> controllers(agents.size());
+    for (std::size_t r = 0; r < agents.size(); ++r) {
+      if (result[r].steps_lived != t + 1) continue;  // died in an earlier step: its robot stood idle
+      auto& c = controllers[r];
+      c.agent = &agents[r];
+      c.genotype = &(*genotypes)[r];
+      c.index = index[r];
+      c.generation = generation;
+      c.round = 1;
+      c.time_sharing = 1;
+      c.energy = energy[r];
+      c.died = !alive[r];
+    }
+    recorder->record(t, world, controllers);
+  }
+};
 
 struct TransferRun {
   int run = 0;
@@ -115,10 +161,12 @@ struct TransferRun {
   std::vector<std::vector<TrialResult>> without_shaping;  // [trial][robot]
   survival::RunResult phase1;
   survival::RunResult phase2;
+  std::string replay;  // the recorded test lifetime's replay file (empty: none recorded in this run)
+  std::size_t replay_frames = 0;
 };
 
 TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::SurvivalConfig& small, int phase1,
-                         int phase2, int trials, int run) {
+                         int phase2, int trials, int run, const survival::ReplayRequest& record) {
   TransferRun t;
   t.run = run;
   t.seed = survival::run_seed(large.run.seed, run);
@@ -158,15 +206,36 @@ TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::
   }
   // The best individual of each subpopulation in phase 2's last generation.
   const survival::SavedPopulation& last = t.phase2.populations.back();
+  std::vector<int> best_agent;  // its index in the subpopulation
   for (int r = 0; r < small.robots; ++r) {
     const int b = best_index(last.agents, r);
     t.best.push_back(last.genotypes[static_cast<std::size_t>(b)]);
+    best_agent.push_back(last.agents[static_cast<std::size_t>(b)].index);
   }
-  // Phase 3: test lifetimes, the same world seeds with and without shaping.
+  // Phase 3: test lifetimes, the same world seeds with and without shaping; one of them recorded, if asked.
   for (int trial = 0; trial < trials; ++trial) {
     const std::uint64_t seed3 = embevo::derive_seed(embevo::derive_seed(t.seed, 3), static_cast<std::uint64_t>(trial));
-    t.with_shaping.push_back(test_lifetime(c2, layout, t.best, true, seed3));
-    t.without_shaping.push_back(test_lifetime(c2, layout, t.best, false, seed3));
+    for (const bool shaping : {true, false}) {
+      auto& results = shaping ? t.with_shaping : t.without_shaping;
+      if (!record.enabled() || record.run != run || record.trial != trial || record.shaping != shaping) {
+        results.push_back(test_lifetime(c2, layout, t.best, shaping, seed3));
+        continue;
+      }
+      survival::SurvivalConfig tested = c2;
+      tested.learning.shaping = shaping;
+      survival::ReplayRecorder recorder(tested, layout);
+      results.push_back(test_lifetime(c2, layout, t.best, shaping, seed3,
+                                      TestRecording{&recorder, &t.best, best_agent, last.generation}));
+      nlohmann::ordered_json info;
+      info["program"] = "transfer";
+      info["source"] = {{"run", run}, {"phase", 3}, {"trial", trial}, {"shaping", shaping}, {"seed", t.seed},
+                        {"master_seed", large.run.seed}};
+      info["stretch"] = {{"kind", "test_lifetime"}, {"trial", trial}, {"shaping", shaping}};
+      tested.run.threads = survival::RunConfig{}.threads;  // the same file whatever --threads
+      info["config"] = nlohmann::ordered_json::parse(survival::config_json(tested));
+      t.replay = survival::encode_replay(recorder.finish(std::move(info)));
+      t.replay_frames = recorder.frames();
+    }
   }
   return t;
 }
@@ -188,17 +257,24 @@ int main(int argc, char** argv) {
     int phase1 = 100;
     int phase2 = 100;
     int trials = 100;
+    survival::ReplayRequest record;
     const auto options = survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
+      if (survival::parse_replay_flag(flag, value, record, survival::ReplayProgram::transfer)) return true;
       if (flag == "--phase1") phase1 = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
       else if (flag == "--phase2") phase2 = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
       else if (flag == "--trials") trials = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
       else return false;
       return true;
     });
+    survival::check_replay_request(record, config, survival::ReplayProgram::transfer, {}, trials);
     const survival::SurvivalConfig small = survival::small_arena(config);
     const std::filesystem::path out(options.out);
     std::filesystem::create_directories(out);
     survival::write_file_atomically(out / "config.json", survival::config_json(config));
+    if (record.enabled()) {
+      const auto folder = std::filesystem::path(record.file).parent_path();
+      if (!folder.empty()) std::filesystem::create_directories(folder);
+    }
 
     const auto start = std::chrono::steady_clock::now();
     std::vector<TransferRun> runs(static_cast<std::size_t>(config.run.runs));
@@ -208,7 +284,7 @@ int main(int argc, char** argv) {
     auto worker = [&]() {
       for (int i = next.fetch_add(1); i < config.run.runs; i = next.fetch_add(1)) {
         try {
-          runs[static_cast<std::size_t>(i)] = run_transfer(config, small, phase1, phase2, trials, i);
+          runs[static_cast<std::size_t>(i)] = run_transfer(config, small, phase1, phase2, trials, i, record);
           if (!options.quiet) std::fprintf(stderr, "transfer: run %d done\n", i);
         } catch (...) {
           std::lock_guard<std::mutex> guard(lock);
@@ -258,6 +334,12 @@ int main(int argc, char** argv) {
       summary["batteries_without_shaping_CR" + std::to_string(r + 1)] = mean_std_json(b_without[r]);
     }
     survival::write_file_atomically(out / "transfer_summary.json", summary.dump(2) + "\n");
+    if (record.enabled()) {
+      const TransferRun& recorded = runs[static_cast<std::size_t>(record.run)];
+      survival::write_file_atomically(record.file, recorded.replay);
+      std::fprintf(stderr, "transfer: replay of %zu frames (%.2f MB) written to %s\n", recorded.replay_frames,
+                   static_cast<double>(recorded.replay.size()) / 1e6, record.file.c_str());
+    }
     std::fprintf(stderr, "transfer: matings with shaping %.2f ± %.2f, without %.2f ± %.2f (%.0f s); outputs in %s\n",
                  summary["matings_with_shaping"]["mean"].get<double>(), summary["matings_with_shaping"]["std"].get<double>(),
                  summary["matings_without_shaping"]["mean"].get<double>(),

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "survival/config/survival_config.hpp"
+#include "survival/replay/evolution_replay.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -217,8 +218,11 @@ inline std::uint64_t evolution_seed(std::uint64_t run_seed_value) { return embev
 
 // Runs one evolutionary run to its last generation. The first generation is random (Algorithm 1 line 1) unless
 // `initial_population` gives its N_sub x N_va genotypes (robot by robot), e.g. a population saved by another run.
+// With a `replay`, the run is stepped one world step at a time and the replay records its stretch
+// (replay/evolution_replay.hpp); the run itself, and so its results, are the same.
 inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgress* progress = nullptr,
-                               std::span<const embevo::Genotype> initial_population = {}) {
+                               std::span<const embevo::Genotype> initial_population = {},
+                               EvolutionReplay* replay = nullptr) {
   RunResult result;
   result.run = run;
   result.selection = config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized";
@@ -227,11 +231,24 @@ inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgres
   SurvivalWorld world(config, layout, world_seed(result.seed));
   RunRecorder recorder(config, layout, result, progress);
   const auto start = std::chrono::steady_clock::now();
-  embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
-      world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
-  if (!initial_population.empty()) evolution.set_population(initial_population);
-  evolution.run();
-  result.agent_steps = evolution.agent_steps();
+  if (replay == nullptr) {
+    embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
+        world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
+    if (!initial_population.empty()) evolution.set_population(initial_population);
+    evolution.run();
+    result.agent_steps = evolution.agent_steps();
+  } else {
+    embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, ReplayObserver<RunRecorder>>
+        evolution(world, layout, config.evolution, evolution_seed(result.seed), {},
+                  ReplayObserver<RunRecorder>{recorder, replay});
+    if (!initial_population.empty()) evolution.set_population(initial_population);
+    while (!evolution.finished()) {
+      replay->before_step(evolution);
+      evolution.run_step();
+      replay->after_step(evolution, world);
+    }
+    result.agent_steps = evolution.agent_steps();
+  }
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -27,6 +27,7 @@ namespace survival {
 struct RunJob {
   SurvivalConfig config;  // with its selection set
   int run = 0;
+  EvolutionReplay* replay = nullptr;  // records a stretch of this run (replay/), or nullptr
 };
 
 inline std::vector<RunJob> make_jobs(const SurvivalConfig& base, const std::vector<std::string>& selections) {
@@ -75,7 +76,7 @@ inline std::vector<RunResult> run_jobs(const std::vector<RunJob>& jobs, int thre
       const std::size_t i = next.fetch_add(1);
       if (i >= n) return;
       try {
-        RunResult r = run_evolution(jobs[i].config, jobs[i].run, progress[i].get());
+        RunResult r = run_evolution(jobs[i].config, jobs[i].run, progress[i].get(), {}, jobs[i].replay);
         std::lock_guard<std::mutex> guard(lock);
         if (on_done) on_done(r);
         results[i] = std::move(r);
