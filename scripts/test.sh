@@ -1,17 +1,35 @@
 #!/usr/bin/env bash
 # The whole test suite: installs what is missing, builds (Release, warnings as errors) and runs ctest.
-# With --sanitize it does the same in build-asan/ with AddressSanitizer and UndefinedBehaviorSanitizer.
+# Usage: scripts/test.sh [--sanitize] [--viewer]
+#   --sanitize  the same in build-asan/ with AddressSanitizer and UndefinedBehaviorSanitizer, without the replay
+#               viewer's browser tests (ctest label viewer: they test the page, not the C++) unless --viewer is
+#               given too
+#   --viewer    also installs what the viewer's browser tests need (scripts/install-deps.sh --viewer: Chromium,
+#               Node.js, puppeteer-core) and requires them to run (EMBEVO_VIEWER_TESTS=ON). Without it they run
+#               when Chromium, Node.js and tests/viewer/node_modules are there, and are reported skipped otherwise.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-"$root/scripts/install-deps.sh"
+sanitize=0
+viewer=0
+for option in "$@"; do
+  case "$option" in
+    --sanitize) sanitize=1 ;;
+    --viewer) viewer=1 ;;
+    *) echo "test.sh: unknown option \"$option\" (expected --sanitize or --viewer)" >&2; exit 2 ;;
+  esac
+done
+if [[ $viewer -eq 1 ]]; then "$root/scripts/install-deps.sh" --viewer; else "$root/scripts/install-deps.sh"; fi
 
 build="$root/build"
 options=(-DCMAKE_BUILD_TYPE=Release)
-if [[ "${1:-}" == "--sanitize" ]]; then
+ctest_options=()
+if [[ $sanitize -eq 1 ]]; then
   build="$root/build-asan"
   options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DEMBEVO_SANITIZE=ON)
+  [[ $viewer -eq 1 ]] || ctest_options=(-LE viewer)
 fi
+if [[ $viewer -eq 1 ]]; then options+=(-DEMBEVO_VIEWER_TESTS=ON); else options+=(-DEMBEVO_VIEWER_TESTS=AUTO); fi
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$root" -B "$build" "${options[@]}" >/dev/null
 cmake --build "$build" -j "$jobs"
-cd "$build" && ctest --output-on-failure -j "$jobs"
+cd "$build" && ctest --output-on-failure -j "$jobs" "${ctest_options[@]}"

@@ -26,6 +26,9 @@ endforeach()
 
 # The survival programs run end to end on a tiny size (outputs, determinism across threads, errors).
 include(${CMAKE_CURRENT_SOURCE_DIR}/survival/programs.cmake)
+# The same programs recording replays, and the replay viewer's browser tests (label viewer).
+include(${CMAKE_CURRENT_SOURCE_DIR}/survival/replay/replay_programs.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.cmake)
 
 # Every public header compiles on its own (it carries its own includes), and two translation units that
 # include all of them link together (no missing inline, no ODR violation).

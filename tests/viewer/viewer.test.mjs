@@ -350,8 +350,15 @@ test('the transfer program\'s replay (two robots, the small arena) opens', { ski
 });
 
 test('a malformed or truncated replay shows one clear message', async () => {
+  // The first from ?replay=URL in a new page, the others from URLs opened one after the other in that page.
+  const { page: first, status: firstStatus } = await openReplay(Object.keys(bad)[0]);
+  assert.equal(firstStatus, 'error');
   for (const name of Object.keys(bad)) {
-    const { page, status } = await openReplay(name);
+    const page = first;
+    const status = await viewer(page, async (url) => {
+      await window.embevoViewer.openUrl(url);
+      return window.embevoViewer.state.status;
+    }, '/data/' + name);
     assert.equal(status, 'error', name);
     const shown = await viewer(page, () => [...document.querySelectorAll('[role="alert"]')]
       .filter((e) => !e.hidden && e.getClientRects().length > 0).map((e) => e.textContent));
@@ -359,8 +366,8 @@ test('a malformed or truncated replay shows one clear message', async () => {
     assert.match(shown[0], expectedMessage[name]);
     assert.ok(!shown[0].includes('\n'));
     assert.equal(await viewer(page, () => window.embevoViewer.state.replay), null);
-    await page.close();
   }
+  await first.close();
   // The same from the file picker, after a good replay was open: the message replaces it.
   const { page } = await openReplay('replay.replay');
   const path = join(scratch, 'truncated.replay');
