@@ -392,6 +392,31 @@ TEST_CASE("a reproductive mating appends two offspring to the agent's own list; 
   }
 }
 
+TEST_CASE("reproductive_matings(r, n): the current generation's reproductive matings so far, reset at its end") {
+  auto c = small_config();
+  mock::World world(2);
+  world.script = [](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+    if (step == 1 && robot == 0) out.energy_delta = 200.0;  // robot 0: E = 500, reproductive under the threshold
+    if (step >= 2 && step <= 4) mate(robot, 0, 1, out);
+  };
+  Evo<ThresholdReproduction> evo(world, small_layout(), c, 2);
+  for (int t = 0; t < 2; ++t) evo.run_step();  // world steps 1 and 2 (the mock counts from 1): one mating
+  const int a0 = index_of(evo, 0, world.at(2, 0).agent_id);
+  const int a1 = index_of(evo, 1, world.at(2, 1).agent_id);
+  CHECK(evo.reproductive_matings(0, a0) == 1);
+  CHECK(evo.reproductive_matings(1, a1) == 0);  // E <= 450: mated, not reproductive
+  for (int t = 2; t < 4; ++t) evo.run_step();  // steps 3 and 4
+  CHECK(evo.reproductive_matings(0, a0) == 3);
+  CHECK(evo.reproductive_matings(1, a1) == 0);
+  for (int n = 0; n < c.num_virtual_agents; ++n) {
+    if (n != a0) CHECK(evo.reproductive_matings(0, n) == 0);
+  }
+  for (int t = 4; t < 30; ++t) evo.run_step();  // a generation is 30 steps: robot 0 starts its second
+  REQUIRE(evo.generation(0) == 1);
+  CHECK(evo.observer().find(0, a0, 0).reproductive_matings == 3);
+  for (int n = 0; n < c.num_virtual_agents; ++n) CHECK(evo.reproductive_matings(0, n) == 0);
+}
+
 TEST_CASE("the energy is capped at E_max and ReprodCond sees the energy after this step's update") {
   mock::World world(2);
   world.script = [](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
