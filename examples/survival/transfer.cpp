@@ -270,7 +270,10 @@ int main(int argc, char** argv) {
     const survival::SurvivalConfig small = survival::small_arena(config);
     const std::filesystem::path out(options.out);
     std::filesystem::create_directories(out);
-    survival::write_file_atomically(out / "config.json", survival::config_json(config));
+    // run.threads changes no result, so config.json records the default (as survival's does).
+    survival::SurvivalConfig written = config;
+    written.run.threads = survival::RunConfig{}.threads;
+    survival::write_file_atomically(out / "config.json", survival::config_json(written));
     if (record.enabled()) {
       const auto folder = std::filesystem::path(record.file).parent_path();
       if (!folder.empty()) std::filesystem::create_directories(folder);
