@@ -126,7 +126,10 @@
         const where = special ? { special: x.state & ~SPECIAL } : { x0: x.stateAngle, x1: x.stateDistance };
         this.set(card, 'phi', card.phi, 'Φ ' + GRID_NAME[grid] + ' = ' + fmt(x.phi, 3) +
           (special ? ' (' + SPECIAL_NAMES[where.special] + ')' : ''));
-        card.canvas.title = 'Φ ' + GRID_NAME[grid] + '; ' + this.axes[grid] + '; right: the three not-visible states';
+        if (card.text.title !== grid) {
+          card.text.title = grid;
+          card.canvas.title = 'Φ ' + GRID_NAME[grid] + '; ' + this.axes[grid] + '; right: the three not-visible states';
+        }
         this.drawHeatmap(card, x.lifetime, grid, where);
       }
     }
