@@ -143,15 +143,17 @@ inline bool is_saved_generation(int generation, const SurvivalConfig& c) {
 // Collects the scheduler's records into rows and saved populations.
 class RunRecorder {
  public:
+  // `replay`: a replay recording the run, told of each ending lifetime (replay/evolution_replay.hpp), or nullptr.
   RunRecorder(const SurvivalConfig& config, const embevo::GenotypeLayout& layout, RunResult& result,
-              RunProgress* progress)
-      : config_(&config), result_(&result), progress_(progress),
+              RunProgress* progress, EvolutionReplay* replay = nullptr)
+      : config_(&config), result_(&result), progress_(progress), replay_(replay),
         alpha_(layout.segment(embevo::paper_segment::alpha).offset),
         gamma_(layout.segment(embevo::paper_segment::gamma).offset),
         lambda_(layout.segment(embevo::paper_segment::lambda).offset),
         tau_(layout.segment(embevo::paper_segment::tau).offset) {}
 
   void on_agent_record(const embevo::AgentRecord& r) {
+    if (replay_ != nullptr) replay_->on_agent_record(r);
     const int generation = r.generation + 1;
     if (generation > config_->evolution.generations) return;  // robots that run on while others finish
     Pending& p = pending_[generation];
@@ -201,6 +203,7 @@ class RunRecorder {
   const SurvivalConfig* config_;
   RunResult* result_;
   RunProgress* progress_;
+  EvolutionReplay* replay_;
   int alpha_;
   int gamma_;
   int lambda_;
@@ -229,26 +232,21 @@ inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgres
   result.seed = run_seed(config.run.seed, run);
   const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
   SurvivalWorld world(config, layout, world_seed(result.seed));
-  RunRecorder recorder(config, layout, result, progress);
+  RunRecorder recorder(config, layout, result, progress, replay);
   const auto start = std::chrono::steady_clock::now();
+  embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
+      world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
+  if (!initial_population.empty()) evolution.set_population(initial_population);
   if (replay == nullptr) {
-    embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
-        world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
-    if (!initial_population.empty()) evolution.set_population(initial_population);
     evolution.run();
-    result.agent_steps = evolution.agent_steps();
   } else {
-    embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, ReplayObserver<RunRecorder>>
-        evolution(world, layout, config.evolution, evolution_seed(result.seed), {},
-                  ReplayObserver<RunRecorder>{recorder, replay});
-    if (!initial_population.empty()) evolution.set_population(initial_population);
     while (!evolution.finished()) {
       replay->before_step(evolution);
       evolution.run_step();
       replay->after_step(evolution, world);
     }
-    result.agent_steps = evolution.agent_steps();
   }
+  result.agent_steps = evolution.agent_steps();
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -244,8 +244,8 @@ class ReplayRecorder {
         x.state = static_cast<std::uint8_t>(s.selector);
         x.state_value = {static_cast<float>(s.x[0]), static_cast<float>(s.x[1])};
       }
-      x.phi = static_cast<float>(mating ? mating_potential_->value(s, view(*c.genotype, v_mating_))
-                                        : foraging_potential_->value(s, view(*c.genotype, v_foraging_)));
+      x.phi = static_cast<float>(mating ? phi(*mating_potential_, s, view(*c.genotype, v_mating_))
+                                        : phi(*foraging_potential_, s, view(*c.genotype, v_foraging_)));
     }
     ids_[slot * static_cast<std::size_t>(robots_) + i] = id;
     return x;
@@ -253,6 +253,14 @@ class ReplayRecorder {
 
   static std::span<const double> view(const embevo::Genotype& g, const embevo::Segment& s) noexcept {
     return {g.data() + s.offset, static_cast<std::size_t>(s.size)};
+  }
+
+  // Phi(s, v) (Eq. 9), from one call site kept out of line: more calls of RbfPotential::value in the program
+  // would change how the compiler inlines it into the simulation's hot loop, which must not change when
+  // nothing is recorded.
+  [[gnu::noinline]] static double phi(const SurvivalWorld::Potential& p, const embevo::FeatureState<2>& s,
+                                      std::span<const double> v) noexcept {
+    return p.value(s, v);
   }
 
   [[nodiscard]] ReplayLifetime lifetime_record(const Lifetime& l) const {
@@ -273,13 +281,13 @@ class ReplayRecorder {
         for (int i = 0; i < kPotentialAnglePoints; ++i) {
           const double x0 = static_cast<double>(i) / (kPotentialAnglePoints - 1);
           const double x1 = static_cast<double>(j) / (kPotentialDistancePoints - 1);
-          out.potential.push_back(static_cast<float>(p.value(embevo::FeatureState<2>::continuous({x0, x1}, selector), v)));
+          out.potential.push_back(static_cast<float>(phi(p, embevo::FeatureState<2>::continuous({x0, x1}, selector), v)));
         }
       }
     };
     const auto specials = [&](const SurvivalWorld::Potential& p, std::span<const double> v) {
       for (int k = 0; k < kPotentialSpecials; ++k) {
-        out.potential.push_back(static_cast<float>(p.value(embevo::FeatureState<2>::special_state(k), v)));
+        out.potential.push_back(static_cast<float>(phi(p, embevo::FeatureState<2>::special_state(k), v)));
       }
     };
     const auto vf = view(l.genotype, v_foraging_);
