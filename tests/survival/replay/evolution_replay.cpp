@@ -11,6 +11,7 @@
 #include "survival/replay/evolution_replay.hpp"
 
 #include "survival/config/survival_config.hpp"
+#include "survival/experiment/evolution_run.hpp"
 #include "survival/experiment/outputs.hpp"
 #include "survival/replay/replay_format.hpp"
 #include "survival/replay/replay_request.hpp"
@@ -29,6 +30,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -313,4 +315,43 @@ TEST_CASE("a generation, a time-sharing and a lifetime are recorded as they are 
     for (std::size_t f = ref.frames() - 500; f < ref.frames(); ++f) expected.push_back(f);
     same_frames(r.replay, expected);
   }
+}
+
+TEST_CASE("run_evolution with a replay: the same results as without, and the replay of every step") {
+  SurvivalConfig c = run_config(embevo::SelectionScheme::embodied);
+  c.run.seed = 77;
+  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const auto population = evolved_population(c);
+  const RunResult plain = run_evolution(c, 0, nullptr, population);
+  ReplayStretch all;
+  all.steps = 1000000;
+  EvolutionReplay replay(request_for(all), c);
+  const RunResult recorded = run_evolution(c, 0, nullptr, population, &replay);
+  std::string a = generations_csv_header();
+  std::string b = a;
+  append_generation_rows(a, plain);
+  append_generation_rows(b, recorded);
+  CHECK(a == b);
+  REQUIRE(plain.populations.size() == recorded.populations.size());
+  for (std::size_t k = 0; k < plain.populations.size(); ++k) {
+    CHECK(population_json(plain.populations[k], plain, layout) == population_json(recorded.populations[k], recorded, layout));
+  }
+  // One frame per world step: agent-steps / robots when no robot idles (embodied selection).
+  const ReplayData d = replay.recorder().finish();
+  CHECK(static_cast<std::int64_t>(d.frames()) * c.robots == recorded.agent_steps);
+  // The last frame of every lifetime of the last counted generation carries its final energy (reported
+  // through RunRecorder, which hands the replay the scheduler's records).
+  const auto& last = recorded.populations.back();
+  int checked = 0;
+  for (const AgentSummary& agent : last.agents) {
+    for (std::size_t f = d.frames(); f-- > 0;) {
+      const ReplayRobot& x = d.robot(f, agent.robot);
+      if (x.lifetime == kIdleLifetime || key_of(d, x) != LifetimeKey{agent.robot, agent.index, last.generation}) continue;
+      CHECK(((x.flags & replay_flag::death) != 0) == !agent.survived);
+      CHECK(std::isfinite(x.energy));
+      ++checked;
+      break;
+    }
+  }
+  CHECK(checked == static_cast<int>(last.agents.size()));
 }
