@@ -74,10 +74,10 @@ class EvolutionReplay {
   template <class Evolution>
   void after_step(const Evolution& e, const SurvivalWorld& world) {
     if (!in_stretch_) return;
-    std::array<ReplayController, kMaxRobots> controllers{};
     for (int r = 0; r < num_robots_; ++r) {
       const Before& b = before_[index(r)];
-      ReplayController& c = controllers[index(r)];
+      ReplayController& c = controllers_[index(r)];
+      c = ReplayController{};
       if (b.agent < 0) continue;
       c.agent = b.agent_state;
       c.genotype = b.genotype;
@@ -99,7 +99,7 @@ class EvolutionReplay {
       }
     }
     recorder_.record(e.world_steps() - 1, world,
-                     std::span<const ReplayController>(controllers.data(), index(num_robots_)));
+                     std::span<const ReplayController>(controllers_.data(), index(num_robots_)));
   }
 
   // The scheduler's report of an agent whose robot ends its generation (through ReplayObserver).
@@ -151,6 +151,7 @@ class EvolutionReplay {
   std::array<Before, kMaxRobots> before_{};
   std::array<Reported, kMaxRobots> reported_{};
   std::array<TimeSharing, kMaxRobots> time_sharing_{};
+  std::array<ReplayController, kMaxRobots> controllers_{};
   bool in_stretch_ = false;
 };
 

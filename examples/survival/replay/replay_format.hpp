@@ -184,15 +184,19 @@ inline bool computed_header_key(std::string_view key) noexcept {
   return false;
 }
 
-inline void put_u32(std::string& out, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((v >> (8 * k)) & 0xFFU));
-}
-inline void put_u16(std::string& out, std::uint16_t v) {
-  out.push_back(static_cast<char>(v & 0xFFU));
-  out.push_back(static_cast<char>((v >> 8) & 0xFFU));
-}
-inline void put_u8(std::string& out, std::uint8_t v) { out.push_back(static_cast<char>(v)); }
-inline void put_f32(std::string& out, float v) { put_u32(out, std::bit_cast<std::uint32_t>(v)); }
+// Writes little-endian values at a cursor into a buffer the caller has sized.
+struct ByteWriter {
+  char* p;
+  void u32(std::uint32_t v) noexcept {
+    for (int k = 0; k < 4; ++k) *p++ = static_cast<char>((v >> (8 * k)) & 0xFFU);
+  }
+  void u16(std::uint16_t v) noexcept {
+    *p++ = static_cast<char>(v & 0xFFU);
+    *p++ = static_cast<char>((v >> 8) & 0xFFU);
+  }
+  void u8(std::uint8_t v) noexcept { *p++ = static_cast<char>(v); }
+  void f32(float v) noexcept { u32(std::bit_cast<std::uint32_t>(v)); }
+};
 
 // Reads little-endian values from a byte range whose length the caller has checked.
 struct ByteReader {
@@ -267,31 +271,32 @@ inline nlohmann::ordered_json events_json(const ReplayEvents& e) {
   // as float32 arrays.
   while ((out.size() + 1) % 4 != 0) out.push_back(' ');
   out.push_back('\n');
-  out.reserve(out.size() + frames * static_cast<std::size_t>(frame_bytes) +
-              d.lifetimes.size() * kPotentialValues * 4);
+  const std::size_t body = out.size();
+  out.resize(body + frames * static_cast<std::size_t>(frame_bytes) + d.lifetimes.size() * kPotentialValues * 4);
+  detail::ByteWriter w{out.data() + body};
   for (std::size_t f = 0; f < frames; ++f) {
-    detail::put_u32(out, d.steps[f]);
+    w.u32(d.steps[f]);
     for (int b = 0; b < d.batteries; ++b) {
       const Vec2 p = d.pack(f, b);
-      detail::put_f32(out, static_cast<float>(p.x));
-      detail::put_f32(out, static_cast<float>(p.y));
+      w.f32(static_cast<float>(p.x));
+      w.f32(static_cast<float>(p.y));
     }
     for (int r = 0; r < d.robots; ++r) {
       const ReplayRobot& x = d.robot(f, r);
-      for (const float v : {x.x, x.y, x.heading, x.energy}) detail::put_f32(out, v);
-      detail::put_u32(out, x.lifetime);
+      for (const float v : {x.x, x.y, x.heading, x.energy}) w.f32(v);
+      w.u32(x.lifetime);
       for (const std::uint8_t v : {x.flags, x.action, x.round, static_cast<std::uint8_t>(x.partner), x.sightings, x.state}) {
-        detail::put_u8(out, v);
+        w.u8(v);
       }
-      detail::put_u16(out, x.time_sharing);
+      w.u16(x.time_sharing);
       for (const float v : {x.state_value[0], x.state_value[1], x.phi, x.battery[0], x.battery[1], x.tail[0], x.tail[1],
                             x.face[0], x.face[1]}) {
-        detail::put_f32(out, v);
+        w.f32(v);
       }
     }
   }
   for (const ReplayLifetime& l : d.lifetimes) {
-    for (const float v : l.potential) detail::put_f32(out, v);
+    for (const float v : l.potential) w.f32(v);
   }
   return out;
 }

@@ -24,6 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -138,6 +139,11 @@ class ReplayRecorder {
     std::uint64_t last_seq = 0;  // the last frame that shows it
   };
   using LifetimeKey = std::tuple<int, int, int>;  // robot, agent, generation
+  struct Current {
+    LifetimeKey key{};
+    std::uint64_t id = 0;
+    Lifetime* lifetime = nullptr;  // a node of lifetimes_ (stable in a std::map)
+  };
 
   static embevo::Segment segment(const embevo::GenotypeLayout& layout, std::string_view name) {
     for (const embevo::Segment& s : layout.segments()) {
@@ -187,16 +193,22 @@ class ReplayRecorder {
     }
   }
 
+  // The id of the lifetime controlling `robot`: looked up only when it changes (a robot keeps its agent for a
+  // whole time-sharing), the last frame showing it updated every step.
   std::uint64_t lifetime_id(const ReplayController& c, int robot, std::uint64_t seq) {
     const LifetimeKey key{robot, c.index, c.generation};
-    auto it = keys_.find(key);
-    if (it == keys_.end()) {
-      const std::uint64_t id = next_id_++;
-      it = keys_.emplace(key, id).first;
-      lifetimes_.emplace(id, Lifetime{robot, c.index, c.generation, *c.genotype, seq});
+    Current& cur = current_[static_cast<std::size_t>(robot)];
+    if (cur.lifetime == nullptr || cur.key != key) {
+      auto it = keys_.find(key);
+      if (it == keys_.end()) {
+        const std::uint64_t id = next_id_++;
+        it = keys_.emplace(key, id).first;
+        lifetimes_.emplace(id, Lifetime{robot, c.index, c.generation, *c.genotype, seq});
+      }
+      cur = Current{key, it->second, &lifetimes_.at(it->second)};
     }
-    lifetimes_.at(it->second).last_seq = seq;
-    return it->second;
+    cur.lifetime->last_seq = seq;  // the current lifetimes are never pruned: they show in the newest frame
+    return cur.id;
   }
 
   ReplayRobot robot_frame(const SurvivalWorld& world, int r, const ReplayController& c, std::size_t slot,
@@ -325,6 +337,7 @@ class ReplayRecorder {
 
   std::map<LifetimeKey, std::uint64_t> keys_;
   std::map<std::uint64_t, Lifetime> lifetimes_;
+  std::array<Current, kMaxRobots> current_{};
   std::uint64_t next_id_ = 0;
 };
 

@@ -105,7 +105,7 @@
           continue;
         }
         const l = replay.lifetimes[x.lifetime];
-        this.set(card, 'who', card.who, 'agent ' + l.agent + ' · generation ' + l.generation + ' · round ' + x.round +
+        this.set(card, 'who', card.who, 'agent ' + l.agent + ' · gen ' + l.generation + ' · round ' + x.round +
           ' · time-sharing ' + x.timeSharing);
         const mating = (x.flags & FLAG.matingModule) !== 0;
         const wheels = (mating ? this.actions.mating : this.actions.foraging)[x.action];
