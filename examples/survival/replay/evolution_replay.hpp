@@ -1,7 +1,8 @@
 // Records a stretch of an evolutionary run (ReplayStretch) while the scheduler (Algorithm 1) runs it. The run
 // loop calls before_step() and after_step() around every EmbodiedEvolution::run_step(), and the scheduler's
-// observer is wrapped in a ReplayObserver; a run that records nothing does neither (run_evolution keeps its
-// plain loop), so recording costs nothing when it is off.
+// observer hands on_agent_record() every AgentRecord (run_evolution's RunRecorder does; ReplayObserver wraps any
+// other observer). A run that records nothing does neither (run_evolution keeps its plain evolution.run()), so
+// recording costs nothing when it is off.
 //
 // Who controlled robot r in a step is read from the scheduler before the step (controlling_agent, generation,
 // round, the genotype, the reproductive matings so far); what became of that agent after it:
