@@ -14,6 +14,7 @@
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
+#include <embevo/evolution/lifetime_evaluation.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <utility>
@@ -71,87 +73,56 @@ int best_index(const std::vector<survival::AgentSummary>& agents, int robot) {
   return best;
 }
 
-// Records nothing: the test lifetimes that are not recorded.
-struct NoRecording {
-  void operator()(int, const survival::SurvivalWorld&, const std::vector<survival::SurvivalAgent>&,
-                  const std::vector<double>&, const std::vector<bool>&, const std::vector<TrialResult>&) const noexcept {}
-};
-
-// One test lifetime: each robot controlled by its own individual for N_ts x T_ts steps without time-sharing
-// turns (one continuous control period), Theta = 0 at the start, energy as in evolution. After each step t
-// on_step(t, world, agents, energy, alive, results so far) (a recording, or nothing).
-template <class OnStep = NoRecording>
-std::vector<TrialResult> test_lifetime(const survival::SurvivalConfig& config, const embevo::GenotypeLayout& layout,
-                                       const std::vector<embevo::Genotype>& genotypes, bool shaping, std::uint64_t seed,
-                                       OnStep&& on_step = {}) {
-  survival::SurvivalConfig c = config;
-  c.learning.shaping = shaping;
-  survival::SurvivalWorld world(c, layout, seed);
-  const int n = world.num_robots();
-  std::vector<survival::SurvivalAgent> agents;
-  for (int r = 0; r < n; ++r) {
-    agents.push_back(world.make_agent());
-    world.begin_lifetime(agents.back(), genotypes[static_cast<std::size_t>(r)]);
-  }
-  std::vector<survival::SurvivalWorld::Slot> slots(static_cast<std::size_t>(n));
-  std::vector<double> energy(static_cast<std::size_t>(n), c.evolution.initial_energy);
-  std::vector<TrialResult> result(static_cast<std::size_t>(n));
-  std::vector<bool> alive(static_cast<std::size_t>(n), true);
-  const int lifetime = c.evolution.num_time_sharings * c.evolution.time_sharing_steps;
-  for (int t = 0; t < lifetime; ++t) {
-    for (int r = 0; r < n; ++r) {
-      auto& s = slots[static_cast<std::size_t>(r)];
-      const bool live = alive[static_cast<std::size_t>(r)];
-      s = survival::SurvivalWorld::Slot{};
-      s.agent = live ? &agents[static_cast<std::size_t>(r)] : nullptr;
-      s.genotype = live ? &genotypes[static_cast<std::size_t>(r)] : nullptr;
-      s.energy = energy[static_cast<std::size_t>(r)];
-      s.max_energy = c.evolution.max_energy;
-      s.first_step = t == 0;
-    }
-    world.step(slots);
-    for (int r = 0; r < n; ++r) {
-      const auto i = static_cast<std::size_t>(r);
-      if (!alive[i]) continue;
-      const auto& o = slots[i].outcome;
-      energy[i] = std::min(energy[i] + o.energy_delta, c.evolution.max_energy);
-      result[i].batteries += o.task_events;
-      result[i].matings += o.mating_partner >= 0 ? 1 : 0;
-      result[i].steps_lived = t + 1;
-      if (energy[i] < 0) alive[i] = false;
-    }
-    on_step(t, world, agents, energy, alive, result);
-  }
-  return result;
-}
-
-// The recording of one test lifetime: robot r is controlled by agent index[r] of phase 2's last generation
-// until it dies.
+// Records every step of a test lifetime: robot r is controlled by agent index[r] of phase 2's last generation
+// until it dies; its energy after the step is UpdateEnergy's (Algorithm 2 line 13), as evaluate_lifetime has it.
 struct TestRecording {
   survival::ReplayRecorder* recorder;
-  const std::vector<embevo::Genotype>* genotypes;
+  const survival::SurvivalWorld* world;
   std::vector<int> index;
   int generation;
+  double max_energy;
 
-  void operator()(int t, const survival::SurvivalWorld& world, const std::vector<survival::SurvivalAgent>& agents,
-                  const std::vector<double>& energy, const std::vector<bool>& alive,
-                  const std::vector<TrialResult>& result) const {
-    std::vector<survival::ReplayController> controllers(agents.size());
-    for (std::size_t r = 0; r < agents.size(); ++r) {
-      if (result[r].steps_lived != t + 1) continue;  // died in an earlier step: its robot stood idle
+  void operator()(int t, std::span<const survival::SurvivalWorld::Slot> slots) const {
+    std::vector<survival::ReplayController> controllers(slots.size());
+    for (std::size_t r = 0; r < slots.size(); ++r) {
+      const auto& s = slots[r];
+      if (s.agent == nullptr) continue;  // dead: its robot stands idle
       auto& c = controllers[r];
-      c.agent = &agents[r];
-      c.genotype = &(*genotypes)[r];
+      c.agent = s.agent;
+      c.genotype = s.genotype;
       c.index = index[r];
       c.generation = generation;
       c.round = 1;
       c.time_sharing = 1;
-      c.energy = energy[r];
-      c.died = !alive[r];
+      c.energy = embevo::updated_energy(s.energy, s.outcome.energy_delta, max_energy);
+      c.died = embevo::energy_depleted(c.energy);  // Algorithm 1 lines 16-17
     }
-    recorder->record(t, world, controllers);
+    recorder->record(t, *world, controllers);
   }
 };
+
+// One test lifetime: each robot controlled by its own individual for N_ts x T_ts steps without time-sharing
+// turns (one continuous control period), Theta = 0 at the start, energy as in evolution. With a `recorder`,
+// every step goes into it, robot r's agent named by agent_index[r] of `generation`.
+std::vector<TrialResult> test_lifetime(const survival::SurvivalConfig& config, const embevo::GenotypeLayout& layout,
+                                       const std::vector<embevo::Genotype>& genotypes, bool shaping, std::uint64_t seed,
+                                       survival::ReplayRecorder* recorder = nullptr,
+                                       const std::vector<int>& agent_index = {}, int generation = 0) {
+  survival::SurvivalConfig c = config;
+  c.learning.shaping = shaping;
+  survival::SurvivalWorld world(c, layout, seed);
+  const embevo::LifetimeConfig lifetime{c.evolution.num_time_sharings * c.evolution.time_sharing_steps,
+                                        c.evolution.initial_energy, c.evolution.max_energy};
+  const std::span<const embevo::Genotype> g(genotypes);
+  const auto records =
+      recorder == nullptr
+          ? embevo::evaluate_lifetime(world, g, lifetime)
+          : embevo::evaluate_lifetime(world, g, lifetime,
+                                      TestRecording{recorder, &world, agent_index, generation, lifetime.max_energy});
+  std::vector<TrialResult> result;
+  for (const auto& r : records) result.push_back({r.matings, r.task_events, r.steps_lived});
+  return result;
+}
 
 struct TransferRun {
   int run = 0;
@@ -224,8 +195,7 @@ TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::
       survival::SurvivalConfig tested = c2;
       tested.learning.shaping = shaping;
       survival::ReplayRecorder recorder(tested, layout);
-      results.push_back(test_lifetime(c2, layout, t.best, shaping, seed3,
-                                      TestRecording{&recorder, &t.best, best_agent, last.generation}));
+      results.push_back(test_lifetime(c2, layout, t.best, shaping, seed3, &recorder, best_agent, last.generation));
       nlohmann::ordered_json info;
       info["program"] = "transfer";
       info["source"] = {{"run", run}, {"phase", 3}, {"trial", trial}, {"shaping", shaping}, {"seed", t.seed},
