@@ -63,10 +63,13 @@ class EvolutionReplay {
         ts.generation = b.generation;
         ts.round = b.round;
         ts.agent = b.agent;
+        // A copy: the step that ends a generation replaces the scheduler's genotypes before after_step() reads
+        // this one (lines 19-21; centralized selection swaps in a new population).
+        genotypes_[index(r)] = e.subpopulation(r)[static_cast<std::size_t>(b.agent)];
       }
       b.reproductive_matings = e.reproductive_matings(r, b.agent);
       b.agent_state = &e.agent(r, b.agent);
-      b.genotype = &e.subpopulation(r)[static_cast<std::size_t>(b.agent)];
+      b.genotype = &genotypes_[index(r)];
     }
     in_stretch_ = in_stretch();
   }
@@ -153,6 +156,7 @@ class EvolutionReplay {
   std::array<Reported, kMaxRobots> reported_{};
   std::array<TimeSharing, kMaxRobots> time_sharing_{};
   std::array<ReplayController, kMaxRobots> controllers_{};
+  std::array<embevo::Genotype, kMaxRobots> genotypes_{};  // each robot's controlling genotype, copied
   bool in_stretch_ = false;
 };
 

@@ -42,6 +42,7 @@ struct Record {
   int robot, index, generation, matings, reproductive_matings, task_events, steps_lived;
   bool survived;
   double final_energy;
+  embevo::Genotype genotype;
   bool operator==(const Record&) const = default;
 };
 
@@ -49,7 +50,7 @@ struct Collector {
   std::vector<Record>* records;
   void on_agent_record(const embevo::AgentRecord& r) {
     records->push_back({r.robot, r.index, r.generation, r.matings, r.reproductive_matings, r.task_events,
-                        r.steps_lived, r.survived, r.final_energy});
+                        r.steps_lived, r.survived, r.final_energy, r.genotype});
   }
   void on_generation_complete(const embevo::GenerationSummary&) {}
 };
@@ -148,6 +149,12 @@ TEST_CASE("a whole recorded run holds what the scheduler counted") {
       frames_of[key_of(d, x)].push_back(&x);
     }
   }
+  // Phi(s') of every frame is the lifetime's own genotype's (Eq. 9), the last step of a generation included,
+  // in which the scheduler replaces the genotypes: evaluated here from the recorded (float) state.
+  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  const SurvivalWorld probe(c, layout, 0);
+  const auto vf = layout.segment(embevo::paper_segment::v_foraging);
+  const auto vm = layout.segment(embevo::paper_segment::v_mating);
   int deaths = 0;
   int reproductive = 0;
   int survivors = 0;
@@ -172,6 +179,13 @@ TEST_CASE("a whole recorded run holds what the scheduler counted") {
       CHECK(x->energy == static_cast<float>(energy));
       CHECK(x->round >= 1);
       CHECK(x->round <= c.evolution.num_time_sharings);
+      const bool mating = (x->flags & replay_flag::mating_module) != 0;
+      const auto s = (x->state & kSpecialStateBit) != 0
+                         ? embevo::FeatureState<2>::special_state(x->state & ~kSpecialStateBit)
+                         : embevo::FeatureState<2>::continuous({x->state_value[0], x->state_value[1]}, x->state);
+      const double phi = mating ? probe.mating_potential().value(s, layout.view(rec.genotype, vm))
+                                : probe.foraging_potential().value(s, layout.view(rec.genotype, vf));
+      CHECK(x->phi == Approx(phi).margin(1e-4));
     }
     CHECK(captures == rec.task_events);
     CHECK(matings == rec.matings);
