@@ -82,10 +82,13 @@ singles=(
   'shaping_init_0.3|{"genotype":{"shaping_init_stddev":0.3}}'
 )
 combos=(
+  # The calibration rule's greedy path (docs/RESULTS.md): from the best candidate (slide), the other candidates
+  # (blocked_turns, wheel_base_0.09, occlusion) added in the order of their single D, kept when D falls > 0.1.
+  'slide+wheel_base_0.09|{"arena":{"contacts":"slide"},"robot":{"wheel_base":0.09}}'
+  'slide+wheel_base_0.09+occlusion|{"arena":{"contacts":"slide"},"robot":{"wheel_base":0.09},"vision":{"occlusion":true}}'
+  # Earlier guesses (before the rule), kept for comparison.
   'slide+answers|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true}}'
   'slide+answers+step_active|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true},"learning":{"step_divisor":"active_features"}}'
-  'slide+answers+capture_0.11|{"arena":{"contacts":"slide","capture_distance":0.11},"task":{"cooldown_answers":true}}'
-  'slide+answers+step_active+occlusion|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true},"learning":{"step_divisor":"active_features"},"vision":{"occlusion":true}}'
 )
 case "$stage" in
   singles) variants=("${singles[@]}") ;;

@@ -91,7 +91,8 @@ class SurvivalWorld {
   }
 
   // A new genotype enters the agent (Algorithm 1 line 3: Theta <- 0): the selector's weights, the potentials'
-  // parameters and the metaparameters are views of / values from the genotype (Section 3.5).
+  // parameters and the metaparameters are views of / values from the genotype (Section 3.5): the genotype must
+  // outlive the agent's steps.
   void begin_lifetime(Agent& agent, const embevo::Genotype& genotype) const {
     agent.selector.emplace(view(genotype, w_));
     agent.foraging_potential = view(genotype, v_foraging_);

@@ -839,7 +839,8 @@ TEST_CASE("SurvivalWorld: the cooldown's clock and its carry-over across time-sh
     // Agent B (a fresh agent, foraging) takes robot 0 for 30 steps; A waits.
     SurvivalAgent a = d.agents[0];
     d.agents[0] = d.world.make_agent();
-    d.world.begin_lifetime(d.agents[0], always_foraging(layout));
+    const embevo::Genotype b_genotype = always_foraging(layout);  // B's agent views it: it must outlive B's steps
+    d.world.begin_lifetime(d.agents[0], b_genotype);
     d.first = true;
     for (int t = 0; t < 30; ++t) d.step();
     d.agents[0] = a;
