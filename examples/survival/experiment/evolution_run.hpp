@@ -5,6 +5,7 @@
 
 #include "survival/arena/random_streams.hpp"
 #include "survival/config/survival_config.hpp"
+#include "survival/replay/evolution_replay.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -145,15 +146,17 @@ inline bool is_saved_generation(int generation, const SurvivalConfig& c) {
 // Collects the scheduler's records into rows and saved populations.
 class RunRecorder {
  public:
+  // `replay`: a replay recording the run, told of each ending lifetime (replay/evolution_replay.hpp), or nullptr.
   RunRecorder(const SurvivalConfig& config, const embevo::GenotypeLayout& layout, RunResult& result,
-              RunProgress* progress)
-      : config_(&config), result_(&result), progress_(progress),
+              RunProgress* progress, EvolutionReplay* replay = nullptr)
+      : config_(&config), result_(&result), progress_(progress), replay_(replay),
         alpha_(layout.segment(paper_segment::alpha).offset),
         gamma_(layout.segment(paper_segment::gamma).offset),
         lambda_(layout.segment(paper_segment::lambda).offset),
         tau_(layout.segment(paper_segment::tau).offset) {}
 
   void on_agent_record(const embevo::AgentRecord& r) {
+    if (replay_ != nullptr) replay_->on_agent_record(r);
     const int generation = r.generation + 1;
     if (generation > config_->evolution.generations) return;  // robots that run on while others finish
     Pending& p = pending_[generation];
@@ -203,6 +206,7 @@ class RunRecorder {
   const SurvivalConfig* config_;
   RunResult* result_;
   RunProgress* progress_;
+  EvolutionReplay* replay_;
   int alpha_;
   int gamma_;
   int lambda_;
@@ -214,32 +218,46 @@ class RunRecorder {
 
 // Runs one evolutionary run to its last generation from the run's own seed `seed` (the world's and the scheduler's
 // seeds are derived from it). The first generation is random (Algorithm 1 line 1) unless `initial_population`
-// gives its N_sub x N_va genotypes (robot by robot), e.g. a population saved by another run.
+// gives its N_sub x N_va genotypes (robot by robot), e.g. a population saved by another run. With a `replay`, the
+// run is stepped one world step at a time and the replay records its stretch (replay/evolution_replay.hpp); the
+// run itself, and so its results, are the same.
 inline RunResult run_evolution_from_seed(const SurvivalConfig& config, int run, std::uint64_t seed,
                                          RunProgress* progress = nullptr,
-                                         std::span<const embevo::Genotype> initial_population = {}) {
+                                         std::span<const embevo::Genotype> initial_population = {},
+                                         EvolutionReplay* replay = nullptr) {
   RunResult result;
   result.run = run;
   result.selection = std::string(embevo::selection_scheme_name(config.evolution.selection));
   result.seed = seed;
   const embevo::GenotypeLayout layout = paper_genotype_layout(config.genotype);
   SurvivalWorld world(config, layout, world_seed(result.seed));
-  RunRecorder recorder(config, layout, result, progress);
+  RunRecorder recorder(config, layout, result, progress, replay);
   const auto start = std::chrono::steady_clock::now();
   embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
       world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
   if (!initial_population.empty()) evolution.set_population(initial_population);
-  embevo::EvolutionResult evolved = evolution.run();
-  result.final_population = std::move(evolved.final_population);
-  result.agent_steps = evolved.agent_steps;
+  if (replay == nullptr) {
+    embevo::EvolutionResult evolved = evolution.run();
+    result.final_population = std::move(evolved.final_population);
+  } else {
+    while (!evolution.finished()) {
+      replay->before_step(evolution);
+      evolution.run_step();
+      replay->after_step(evolution, world);
+    }
+    const auto evolved = evolution.final_population();
+    result.final_population.assign(evolved.begin(), evolved.end());
+  }
+  result.agent_steps = evolution.agent_steps();
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
 // Run k of the master seed config.run.seed: run_evolution_from_seed with run_seed(config.run.seed, k).
 inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgress* progress = nullptr,
-                               std::span<const embevo::Genotype> initial_population = {}) {
-  return run_evolution_from_seed(config, run, run_seed(config.run.seed, run), progress, initial_population);
+                               std::span<const embevo::Genotype> initial_population = {},
+                               EvolutionReplay* replay = nullptr) {
+  return run_evolution_from_seed(config, run, run_seed(config.run.seed, run), progress, initial_population, replay);
 }
 
 }  // namespace survival
