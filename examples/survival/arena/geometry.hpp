@@ -59,7 +59,7 @@ struct Pose {
 // (Section 3.1), and a disc keeps collision exact and cheap. Points are in the robot frame (forward, left).
 struct RobotGeometry {
   double body_radius = 0.11;        // m: 22 cm long
-  double wheel_base = 0.12;         // m: distance between the two wheels
+  double wheel_base = 0.09;         // m: distance between the two wheels (the screen's pick; first model 0.12)
   Vec2 camera{0.08, 0.0};           // front camera; vision angles and distances are measured from here
   Vec2 jaw{0.11, 0.0};              // magnetic jaw at the nose, where battery packs latch
   Vec2 ir_port{0.10, -0.02};        // infrared port, slightly ahead of the camera and right of centre

@@ -52,7 +52,7 @@ struct ArenaConfig {
   double contact_tolerance = 1e-12;
   // Bisection steps for the contact fraction: the stop is within 2^-30 of the step (< 1e-10 m) of contact.
   int contact_bisection_iterations = 30;
-  ContactModel contacts = ContactModel::stop;
+  ContactModel contacts = ContactModel::slide;  // docs/MODEL.md: the screen's pick; the first model stops
   // Stop model only: whether a step cut short still turns the robot by the step's whole turn (true) or by the
   // fraction it advanced (false: the wheels stall with the body). The slide model always completes the turn.
   bool blocked_step_turns = false;

@@ -23,8 +23,18 @@ using survival::WheelCommand;
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-const RobotGeometry kGeometry{};  // r = 0.11 m, b = 0.12 m
-const ArenaConfig kArena{};       // 2.5 m x 2.5 m, 0.24 s
+// The hand-computed cases below use the first model's wheel base and stop-at-contact (the defaults are 0.09 m
+// and sliding contacts; the sliding cases set their model themselves).
+const RobotGeometry kGeometry = [] {
+  RobotGeometry g;  // r = 0.11 m
+  g.wheel_base = 0.12;
+  return g;
+}();
+const ArenaConfig kArena = [] {
+  ArenaConfig a;  // 2.5 m x 2.5 m, 0.24 s
+  a.contacts = survival::ContactModel::stop;
+  return a;
+}();
 constexpr double kR = 0.11;
 
 // The union of the paper's two action sets (Section 3.3), in mm/s.
@@ -387,13 +397,13 @@ int random_walk(const ArenaConfig& arena, std::uint64_t seed, int steps) {
 }  // namespace
 
 TEST_CASE("no overlap ever: 4 robots, 20,000 random steps in the 2.5 m x 2.5 m arena") {
-  const int contacts = random_walk<4>(ArenaConfig{}, 20110201, 20000);
+  const int contacts = random_walk<4>(kArena, 20110201, 20000);
   INFO("steps with two robots in contact: " << contacts);
   CHECK(contacts > 1000);  // the walk does press robots together (2091 steps with this seed)
 }
 
 TEST_CASE("no overlap ever: 4 robots, 20,000 random steps in the 1.25 m x 1.75 m arena") {
-  ArenaConfig small;
+  ArenaConfig small = kArena;
   small.width = 1.25;
   small.height = 1.75;
   const int contacts = random_walk<4>(small, 5, 20000);
@@ -403,7 +413,7 @@ TEST_CASE("no overlap ever: 4 robots, 20,000 random steps in the 1.25 m x 1.75 m
 
 TEST_CASE("no overlap ever: the most robots an arena takes (kMaxRobots = 16), 2,000 random steps") {
   // 16 discs of 0.038 m^2 cover 10% of the 2.5 m arena: crowded enough that most steps have a contact.
-  const int contacts = random_walk<survival::kMaxRobots>(ArenaConfig{}, 16, 2000);
+  const int contacts = random_walk<survival::kMaxRobots>(kArena, 16, 2000);
   INFO("steps with two robots in contact: " << contacts);
   CHECK(contacts > 1000);
 }

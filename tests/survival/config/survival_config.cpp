@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -193,6 +194,32 @@ TEST_CASE("SurvivalConfig: every default is the paper's value (Sections 3.1-3.6)
     CHECK(j["task"]["foraging_action_4"] == json::array({-167.0, 167.0}));
     CHECK(j["arena"]["batteries"] == 8);
   }
+}
+
+TEST_CASE("SurvivalConfig: the presets: paper.json is the defaults, first_model.json the first model's readings",
+          "[survival_config]") {
+  const auto presets = std::filesystem::path(EMBEVO_TESTS_DIR).parent_path() / "examples" / "survival" / "presets";
+  const auto load = [&](const char* name) {
+    std::ifstream in(presets / name);
+    REQUIRE(in.good());
+    return json::parse(in);
+  };
+  // The screen's pick (docs/RESULTS.md, "Screening"): sliding contacts and a 0.09 m wheel base; every other
+  // open reading keeps the first model's value.
+  const SurvivalConfig defaults;
+  CHECK(defaults.arena.contacts == ContactModel::slide);
+  CHECK(defaults.robot.wheel_base == 0.09);
+  CHECK_FALSE(defaults.task.cooldown_answers);
+  CHECK(defaults.learning.step_divisor == embevo::StepDivisor::tilings);
+  CHECK(write(read(load("paper.json"))) == write(defaults));
+
+  const SurvivalConfig first = read(load("first_model.json"));
+  CHECK(first.arena.contacts == ContactModel::stop);
+  CHECK(first.robot.wheel_base == 0.12);
+  json expected = write(defaults);  // the first model differs from the defaults in these two keys only
+  expected["arena"]["contacts"] = "stop";
+  expected["robot"]["wheel_base"] = 0.12;
+  CHECK(write(first) == expected);
 }
 
 TEST_CASE("SurvivalConfig: small_arena() is Section 5's setting", "[survival_config]") {

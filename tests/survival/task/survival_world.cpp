@@ -468,6 +468,7 @@ TEST_CASE("SurvivalWorld: a mating needs both robots in each other's range befor
   // step. Robot 1 starts turned 0.668 rad to the left of facing robot 0, so its heading sweeps through the
   // infrared cone: some steps are in range before and after, some only before or only after (Section 3.2).
   SurvivalConfig c = still_config(2);
+  c.robot.wheel_base = 0.12;  // the first model's, for the turn above
   for (auto& a : c.task.foraging_actions) a = {167.0, -167.0};
   const auto layout = embevo::paper_genotype_layout(c.genotype);
   Driver d(c, 33, {always_mating(layout), always_foraging(layout)});
