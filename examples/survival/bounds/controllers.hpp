@@ -85,13 +85,16 @@ inline int steer(double angle) {
 
 }  // namespace detail
 
-// Knows every pack and robot: steers (as the camera controllers do, detail::steer) towards the nearest pack
-// that no other robot's jaw is nearer to (else the nearest pack), wherever it lies, seen or not; a robot that
-// did not move in its last step although its action translates turns in place for three steps (an escape from
-// a deadlock at a wall or another robot).
+// Knows every pack and robot: heads for the nearest pack that no other robot's jaw is nearer to (else the
+// nearest pack), wherever it lies, seen or not. It looks one step ahead: of the five actions it takes the one
+// whose free end pose leaves the fewest steps to the pack, counted as the jaw's distance over the straight
+// action's step plus the jaw's bearing over the turn in place's step. (A fixed steering rule by angle orbits
+// packs that lie inside its gentle turn's circle, more so the shorter the wheel base.) A robot that did not
+// move in its last step although its action translates turns in place for three steps (an escape from a
+// deadlock at a wall or another robot).
 class OracleForager {
  public:
-  explicit OracleForager(const TaskConfig& = {}) {}
+  explicit OracleForager(const TaskConfig& task = {}) : actions_(task.foraging_actions) {}
 
   // The pack robot r heads for.
   [[nodiscard]] static Vec2 target(const Arena& arena, int r) {
@@ -121,7 +124,6 @@ class OracleForager {
   }
 
   Choice choose(const Arena& arena, int r, const RobotStatus&, embevo::Rng&) {
-    const ArenaSetup& s = arena.setup();
     const auto i = static_cast<std::size_t>(r);
     const Pose& me = arena.poses()[i];
     const bool stuck = started_[i] && moving_[i] && (me.position - last_[i]).norm_squared() < 1e-12;
@@ -133,14 +135,42 @@ class OracleForager {
       --escaping_[i];
       action = forage::spin_left;
     } else {
-      const Vec2 to = target(arena, r) - me.to_world(s.robot.camera);
-      action = detail::steer(wrap_angle(std::atan2(to.y, to.x) - me.heading));
+      action = best_action(arena, me, target(arena, r));
     }
     moving_[i] = action != forage::spin_right && action != forage::spin_left;
     return {false, action};
   }
 
+  // Steps from `pose` to `pack`: the jaw's distance over the straight action's step length plus its bearing
+  // over the turn in place's angle per step.
+  [[nodiscard]] double steps_to(const Pose& pose, Vec2 pack, const ArenaSetup& s) const {
+    const Vec2 jaw = pose.to_world(s.robot.jaw);
+    const Vec2 to = pack - jaw;
+    const double bearing = std::abs(wrap_angle(std::atan2(to.y, to.x) - pose.heading));
+    const WheelPair& straight = actions_[forage::ahead];
+    const WheelPair& spin = actions_[forage::spin_left];
+    const double step_length = std::abs(straight[0] + straight[1]) / 2.0 * kMetresPerMillimetre * s.arena.step_seconds;
+    const double step_turn =
+        std::abs(spin[1] - spin[0]) * kMetresPerMillimetre / s.robot.wheel_base * s.arena.step_seconds;
+    return to.norm() / step_length + bearing / step_turn;
+  }
+
  private:
+  [[nodiscard]] int best_action(const Arena& arena, const Pose& me, Vec2 pack) const {
+    const ArenaSetup& s = arena.setup();
+    int best = forage::ahead;
+    double fewest = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < forage::count; ++a) {
+      const double left = steps_to(detail::after_step(me, actions_[static_cast<std::size_t>(a)], s), pack, s);
+      if (left < fewest) {
+        fewest = left;
+        best = a;
+      }
+    }
+    return best;
+  }
+
+  std::array<WheelPair, 5> actions_;
   std::array<Vec2, kMaxRobots> last_{};
   std::array<bool, kMaxRobots> started_{};
   std::array<bool, kMaxRobots> moving_{};

@@ -69,6 +69,29 @@ TEST_CASE("bounds: steering with the five foraging actions by the target's angle
   CHECK(survival::bounds::detail::steer(-40.0 * pi / 180) == forage::spin_right);
 }
 
+TEST_CASE("bounds: the oracle forager looks one step ahead: a pack beside it is reached by turning in place") {
+  // Robot 0 at (1, 1) facing +x, wheel base 0.09 m; a pack at (1, 1.15), 90 deg to its left. The turn in place
+  // (-167, 167) turns 0.334 / 0.09 * 0.24 = 0.8907 rad: the jaw goes to (1.0692, 1.0855), 0.0946 m from the
+  // pack at a bearing of 1.500 rad, so 0.0946 / 0.06 + 1.500 / 0.8907 = 3.261 steps are left. The gentle left
+  // turn (167, 250) leaves 5.841 (jaw at (1.1569, 1.0297), 0.1977 m, 2.266 rad), the straight move 6.494.
+  SurvivalConfig c = exact(1);
+  c.robot.wheel_base = 0.09;
+  Arena arena(arena_setup(c), 3);
+  arena.mutable_poses()[0] = {{1.0, 1.0}, 0.0};
+  park(arena, 1);
+  arena.mutable_batteries().set_position(0, {1.0, 1.15});
+  arena.refresh_senses();
+  OracleForager oracle(c.task);
+  const Pose spun{{1.0, 1.0}, 0.334 / 0.09 * 0.24};
+  CHECK(oracle.steps_to(spun, {1.0, 1.15}, arena.setup()) == Approx(3.261).margin(2e-3));
+  embevo::Rng rng(1);
+  CHECK(oracle.choose(arena, 0, RobotStatus{400.0, false}, rng).action == forage::spin_left);
+  OracleForager fresh(c.task);
+  const int steps = steps_to_capture(arena, fresh, 20);
+  CHECK(steps > 0);
+  CHECK(steps <= 4);
+}
+
 TEST_CASE("bounds: the oracle forager drives straight to a pack ahead and captures it in the predicted step") {
   // Robot 0 at (1, 1) facing +x: its jaw is at (1.11, 1). A pack at (1.45, 1) is 0.34 m from the jaw; each
   // (250, 250) step closes 0.06 m, and the capture needs the jaw within 0.08 m: after k steps the distance is
