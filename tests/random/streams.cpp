@@ -49,12 +49,14 @@ TEST_CASE("two domains never share a seed for the same seed and index; nor do th
   CHECK(seen.size() == static_cast<std::size_t>(pairs));
 }
 
-TEST_CASE("a world that derives its robots' engines without a domain, derive_seed(seed, r), never gets a domain's") {
-  // The collision issue 13 names: a world deriving derive_seed(seed, r) beside a scheduler that did the same.
-  const StreamDomain scheduler = embevo::stream_domain("embevo.evolution.robot");
+TEST_CASE("a world that derives its robots' engines in a domain never gets the scheduler's, derive_seed(seed, r)") {
+  // The workaround for the known collision (docs/random.md#known-collision): the scheduler's robot r engine is
+  // derive_seed(seed, r) (evolution/streams.hpp); a world of your own that derives its robots' engines in a domain
+  // gets other engines even from the scheduler's own seed.
+  const StreamDomain world = embevo::stream_domain("my_world.robot");
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
     for (std::uint64_t r = 0; r < 64; ++r) {
-      REQUIRE(embevo::stream_seed(seed, scheduler, r) != embevo::derive_seed(seed, r));
+      REQUIRE(embevo::stream_seed(seed, world, r) != embevo::derive_seed(seed, r));
     }
   }
 }

@@ -1,13 +1,18 @@
-// Named random streams: every component that derives engines from a seed does it within its own stream domain, so
-// that two components given the same seed (a world and the scheduler, say) never derive the same engine seed.
+// Named random streams: a component that derives engines from a seed can do it within a stream domain of its own,
+// so that two components given the same seed (a world and the scheduler, say) never derive the same engine seed.
 //
-// A domain is a 64-bit tag, the FNV-1a hash of a name ("embevo.evolution.robot"); the seed of stream `index` of a
-// domain is derive_seed(derive_seed(seed, tag), index). derive_seed is one-to-one in each argument (an odd
-// multiplier, a xor, an addition and SplitMix64's bijective finalizer), so for one seed and one index two domains
-// with different tags always give different seeds; across different indices a coincidence is a 64-bit hash
-// collision, as between any two seeds. The library's own domains are in the headers of the components that draw
-// (evolution/streams.hpp for the scheduler); a program names its own (the survival example:
-// examples/survival/arena/random_streams.hpp).
+// A domain is a 64-bit tag, the FNV-1a hash of a name ("my_world.robot"); the seed of stream `index` of a domain
+// is derive_seed(derive_seed(seed, tag), index). derive_seed is one-to-one in each argument (an odd multiplier, a
+// xor, an addition and SplitMix64's bijective finalizer), so for one seed and one index two domains with different
+// tags always give different seeds; across different indices a coincidence is a 64-bit hash collision, as between
+// any two seeds.
+//
+// KNOWN COLLISION (docs/random.md#known-collision): the library's scheduler does not use a domain yet. Its streams
+// are named in evolution/streams.hpp but keep their first derivation, robot r's engine derive_seed(seed, r), which
+// is also what the survival arena gives its robots (examples/survival/arena/random_streams.hpp); a world that
+// derives its robots' engines as derive_seed(seed, r) from the scheduler's own seed draws the scheduler's numbers.
+// A world of your own avoids it with stream_seed and a domain of its own (never derive_seed(seed, r)). The
+// scheduler and the survival example move to domains in the next change that regenerates the outputs (issue 14).
 #pragma once
 
 #include <embevo/random/xoshiro256.hpp>

@@ -13,7 +13,6 @@
 
 #include <embevo/evolution/embodied_evolution.hpp>
 #include <embevo/evolution/genotype.hpp>
-#include <embevo/random/streams.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
 #include <catch2/catch.hpp>
@@ -197,10 +196,10 @@ TEST_CASE("run_evolution: one row per generation, values in range, the right pop
 
     // Generation 1 is the initial random population of Algorithm 1 line 1: N_sub x N_va genotypes from the
     // scheduler's global stream, robot-major, seeded as arena/random_streams.hpp and evolution/streams.hpp
-    // document: master -> run 0 (survival.run) -> scheduler (survival.evolution) -> global (embevo.evolution.global).
-    const std::uint64_t run0 = embevo::stream_seed(c.run.seed, embevo::stream_domain("survival.run"), 0);
-    const std::uint64_t scheduler = embevo::stream_seed(run0, embevo::stream_domain("survival.evolution"));
-    embevo::Rng global(embevo::stream_seed(scheduler, embevo::stream_domain("embevo.evolution.global")));
+    // document, written out here: master -> run 0 (index 0) -> scheduler (index 1) -> global (index 2^32).
+    const std::uint64_t run0 = embevo::derive_seed(c.run.seed, 0);
+    const std::uint64_t scheduler = embevo::derive_seed(run0, 1);
+    embevo::Rng global(embevo::derive_seed(scheduler, std::uint64_t{1} << 32));
     for (std::size_t i = 0; i < r.populations[0].genotypes.size(); ++i) {
       CHECK(r.populations[0].genotypes[i] == layout.random(global));
     }
