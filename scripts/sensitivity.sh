@@ -3,7 +3,7 @@
 # every unspecified physical parameter, each alone against a base model, then combinations; one table.
 #
 # Usage: scripts/sensitivity.sh [--base PRESET] [--runs N] [--generations G] [--seed S] [--stage singles|combos|all]
-#                               [--out DIR] [--only NAME[,NAME...]]
+#                               [--out DIR] [--only NAME[,NAME...]] [--curves POPULATION]
 #   --base      the model every variant changes: a preset of examples/survival/presets/ by name, or a JSON file
 #               (default: paper, the chosen defaults; first_model is the first model). Variants are JSON overrides
 #               merged over it.
@@ -11,6 +11,9 @@
 #   --stage     singles: each reading alone; combos: the combinations below; all (default): both
 #   --only      run just these variants (names as in the lists below)
 #   --out       output root (default out/sensitivity): one survival folder per variant, table.md, table.csv
+#   --curves    instead of evolving: the within-lifetime learning curves of the fixed genotypes of POPULATION (a
+#               survival run's populations/*.json) under each variant (learning_curves, 100 lifetimes), into
+#               DIR/VARIANT/curves/, and one table DIR/curves.md (scripts/curves_table.py)
 # Both selection schemes run for every variant, and the bounds program (hand-written controllers: what the
 # variant's arena allows at all) into DIR/VARIANT/bounds/. Runs already present (DIR/VARIANT/summary.json) are
 # kept, so an interrupted screen continues where it stopped. The table is written by scripts/screen_table.py,
@@ -25,6 +28,7 @@ seed=7
 stage=all
 out="$root/out/sensitivity"
 only=""
+curves=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --base) base=$2; shift 2 ;;
@@ -34,7 +38,8 @@ while [[ $# -gt 0 ]]; do
     --stage) stage=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --only) only=$2; shift 2 ;;
-    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --curves) curves=$2; shift 2 ;;
+    -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "sensitivity.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -46,10 +51,11 @@ build="$root/build"
 if [[ ! -x $build/examples/survival ]]; then
   "$root/scripts/install-deps.sh"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" --target survival bounds -j "$(nproc)"
+  cmake --build "$build" --target survival bounds learning_curves -j "$(nproc)"
 fi
 survival="$build/examples/survival"
 bounds="$build/examples/bounds"
+learning_curves="$build/examples/learning_curves"
 
 # name|JSON override (merged over the base preset). "base" is the base model itself.
 singles=(
@@ -97,6 +103,20 @@ case "$stage" in
   *) echo "sensitivity.sh: --stage must be singles, combos or all" >&2; exit 2 ;;
 esac
 
+# write_config OVERRIDE FILE: the base preset with the override merged over it (Debian's python3, standard
+# library only).
+write_config() {
+  /usr/bin/python3 - "$preset" "$1" "$2" <<'EOF'
+import json, sys
+def merge(a, b):
+    for k, v in b.items():
+        a[k] = merge(a.get(k, {}), v) if isinstance(v, dict) else v
+    return a
+base = json.load(open(sys.argv[1]))
+json.dump(merge(base, json.loads(sys.argv[2])), open(sys.argv[3], "w"), indent=1)
+EOF
+}
+
 mkdir -p "$out"
 table_args=()
 for entry in "${variants[@]}"; do
@@ -106,27 +126,29 @@ for entry in "${variants[@]}"; do
   dir="$out/$name"
   table_args+=("$name=$dir")
   config="$out/$name.json"
+  if [[ -n $curves ]]; then
+    write_config "$override" "$config"
+    [[ -f $dir/curves/learning_curve.csv ]] ||
+      "$learning_curves" --population "$curves" --config "$config" --trials 100 --seed "$seed" \
+        --threads "$(nproc)" --quiet --out "$dir/curves"
+    continue
+  fi
   if [[ -f $dir/summary.json ]]; then
     [[ -f $dir/bounds/bounds_summary.json || ! -f $config ]] ||
       "$bounds" --config "$config" --lifetimes 200 --seed "$seed" --threads "$(nproc)" --quiet --out "$dir/bounds"
     continue
   fi
   rm -rf "$dir"
-  # The base preset with the override merged over it (Debian's python3, standard library only).
-  /usr/bin/python3 - "$preset" "$override" "$config" <<'EOF'
-import json, sys
-def merge(a, b):
-    for k, v in b.items():
-        a[k] = merge(a.get(k, {}), v) if isinstance(v, dict) else v
-    return a
-base = json.load(open(sys.argv[1]))
-json.dump(merge(base, json.loads(sys.argv[2])), open(sys.argv[3], "w"), indent=1)
-EOF
+  write_config "$override" "$config"
   echo "== $name" >&2
   "$survival" --config "$config" --selection both --runs "$runs" --generations "$generations" --seed "$seed" \
     --threads "$(nproc)" --save-every 0 --quiet --out "$dir"
   "$bounds" --config "$config" --lifetimes 200 --seed "$seed" --threads "$(nproc)" --quiet --out "$dir/bounds"
 done
+if [[ -n $curves ]]; then
+  /usr/bin/python3 "$root/scripts/curves_table.py" "${table_args[@]}" | tee "$out/curves.md"
+  exit 0
+fi
 gens="50,100,$generations"
 [[ $generations -le 100 ]] && gens="50,$generations"
 /usr/bin/python3 "$root/scripts/screen_table.py" --generations "$gens" --markdown "${table_args[@]}" | tee "$out/table.md"

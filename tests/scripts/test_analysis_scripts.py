@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Tests of the analysis scripts (scripts/screen_table.py, scripts/compare_with_paper.py) on hand-made inputs
+"""Tests of the analysis scripts (scripts/screen_table.py, compare_with_paper.py, curves_table.py) on hand-made inputs
 with hand-computed answers. Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3."""
 import csv
 import importlib.util
@@ -34,6 +34,7 @@ def close(a, b, tol=1e-9):
 
 screen = load("screen_table")
 compare = load("compare_with_paper")
+curves = load("curves_table")
 
 # Two runs of 12 generations: run 0 has reproductive matings 0.1 g, run 1 0.1 g + 0.2; batteries 2 g and 2 g + 4.
 # The mean over runs of reproductive matings is 0.1 g + 0.1: first >= 0.5 at g = 4. Window 3..12 at G = 12:
@@ -70,6 +71,23 @@ check(close(compare.pearson_p_value(0.0, 12), 1.0), "p of r = 0")
 # I_x(1, 1) = x; I_x(a, 1) = x^a.
 check(close(compare.incomplete_beta(1, 1, 0.3), 0.3), "I_0.3(1, 1)")
 check(close(compare.incomplete_beta(3, 1, 0.5), 0.125), "I_0.5(3, 1)")
+
+# Three bins of 100, 100 and 50 steps: capture rates 1, 2, 3 per robot and bin, alive 1, 0.5, 0.5. Per lifetime:
+# 1 + 2 * 0.5 + 3 * 0.5 = 3.5 captures; per 100 steps 1 in the first bin and 3 / 50 * 100 = 6 in the last, which
+# is also the "fourth" when there are only three.
+with tempfile.TemporaryDirectory() as d:
+    os.makedirs(os.path.join(d, "curves"))
+    with open(os.path.join(d, "curves", "learning_curve.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["bin_start", "bin_end", "captures_per_bin", "captures_se", "matings_per_bin", "matings_se",
+                    "alive_fraction"])
+        w.writerow([0, 100, 1, 0.1, 0.5, 0.1, 1])
+        w.writerow([100, 200, 2, 0.1, 1, 0.1, 0.5])
+        w.writerow([200, 250, 3, 0.1, 2, 0.1, 0.5])
+    c, m, first, fourth, last, alive = curves.summarize(os.path.join(d, "curves", "learning_curve.csv"))
+    check(close(c, 3.5) and close(m, 0.5 + 0.5 + 1.0), "captures and matings per lifetime: %r %r" % (c, m))
+    check(close(first, 1.0) and close(fourth, 6.0) and close(last, 6.0) and close(alive, 0.5),
+          "per-100-step rates: %r %r %r %r" % (first, fourth, last, alive))
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))
