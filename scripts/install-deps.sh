@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages, whatever the build needs and is missing. Usage: install-deps.sh [--figures]
-# [--viewer]. --figures adds matplotlib for the figure script; --viewer adds what the browser tests of the replay
+# [--viewer] [--profile]. --figures adds matplotlib for the figure script; --profile adds valgrind (callgrind's
+# instruction counts) and Debian's python3 for scripts/scaling.sh; --viewer adds what the browser tests of the replay
 # viewer need (tests/viewer): Debian's chromium, Node.js and npm when `node` or `npm` is missing, then the npm
 # packages of tests/viewer/package-lock.json (puppeteer-core, which downloads no browser) with `npm ci`, skipped
 # when node_modules already holds that lock file's packages. Uses sudo when not root; does nothing when all is
@@ -13,7 +14,8 @@ for option in "$@"; do
   case "$option" in
     --figures) packages+=(python3 python3-matplotlib python3-numpy) ;;
     --viewer) viewer=1 ;;
-    *) echo "install-deps.sh: unknown option \"$option\" (expected --figures or --viewer)" >&2; exit 2 ;;
+    --profile) packages+=(valgrind python3) ;;
+    *) echo "install-deps.sh: unknown option \"$option\" (expected --figures, --viewer or --profile)" >&2; exit 2 ;;
   esac
 done
 if [[ $viewer -eq 1 ]]; then
