@@ -11,8 +11,9 @@
 #   --no-patched     skip the points that need a patched copy of the sources (tilings != 3, beyond the limits)
 # Each point is two runs of `survival --runs 1 --threads 1 --save-every 0 --quiet` under callgrind with the same
 # config: the measured one, and a baseline of as many generations, each of one 1-step time-sharing (startup,
-# allocation, every lifetime's start, selection, the end-of-run output; the breakdown shows the lifetimes' share). Instructions per agent-step = (Ir(run) - Ir(baseline)) / (steps(run) - steps(baseline)),
-# the agent-steps taken from each run's summary.json. One valgrind runs at a time, under nice -n 10 (the script
+# allocation, every lifetime's start, selection, the end-of-run output; the breakdown shows the lifetimes' share).
+# Instructions per agent-step = (Ir(run) - Ir(baseline)) / (steps(run) - steps(baseline)), the agent-steps taken
+# from each run's summary.json. One valgrind runs at a time, under nice -n 10 (the script
 # nices its builds and valgrind runs itself: run it without an outer nice, which would add up to 19; the --wall
 # timings run at the caller's priority).
 #
@@ -28,7 +29,8 @@
 #   occlusion  robots 4 and 16 as on the robots axis, with vision.occlusion on (off in the paper's preset)
 # The repository's code is never modified; the copies live under build-scaling/. Results: out/scaling/table.md
 # (the markdown table), out/scaling/breakdown.md (the step's phases for the largest points), out/scaling/points.csv
-# (raw counts), the callgrind files in out/scaling/callgrind/ (for callgrind_annotate). Needs valgrind and Debian's python3: scripts/install-deps.sh --profile installs them.
+# (raw counts), the callgrind files in out/scaling/callgrind/ (for callgrind_annotate).
+# Needs valgrind and Debian's python3: scripts/install-deps.sh --profile installs them.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out="$root/out/scaling"
@@ -64,7 +66,8 @@ cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 nice -n 10 cmake --build "$root/build" --target survival -j2 >/dev/null
 default_program="$root/build/examples/survival"
 
-# A copy of the sources with some constants replaced (file, old text, new text triples), built Release into build-scaling/NAME.
+# A copy of the sources with some constants replaced (file, old text, new text triples), built Release into
+# build-scaling/NAME.
 patched_program() {
   local name="$1"; shift
   local src="$patched_root/$name/src" bin="$patched_root/$name/build"
@@ -145,9 +148,11 @@ side_for() { "$python" -c "import math; print(round(2.5 * math.sqrt($1 / 4), 6))
 
 for axis in "${axes[@]}"; do
   case "$axis" in
-    robots) for r in 2 4 8 16; do measure robots "$r" "$default_program" "$r" $((2 * r)) "$(side_for "$r")" 20 3; done ;;
+    robots)
+      for r in 2 4 8 16; do measure robots "$r" "$default_program" "$r" $((2 * r)) "$(side_for "$r")" 20 3; done ;;
     packs) for p in 8 16 32; do measure packs "$p" "$default_program" 4 "$p" 2.5 20 3; done ;;
-    occlusion) for r in 4 16; do measure occlusion "$r" "$default_program" "$r" $((2 * r)) "$(side_for "$r")" 20 3 1; done ;;
+    occlusion)
+      for r in 4 16; do measure occlusion "$r" "$default_program" "$r" $((2 * r)) "$(side_for "$r")" 20 3 1; done ;;
     agents) for n in 5 10 20 40 80; do measure agents "$n" "$default_program" 4 8 2.5 "$n" 3; done ;;
     tilings)
       measure tilings 3 "$default_program" 4 8 2.5 20 3
@@ -173,7 +178,8 @@ for axis in "${axes[@]}"; do
 done
 
 {
-  echo "axis,label,robots,packs,arena_side_m,agents_per_robot,tilings,occlusion,ir_run,agent_steps_run,ir_base,agent_steps_base,ns_per_agent_step"
+  echo -n "axis,label,robots,packs,arena_side_m,agents_per_robot,tilings,occlusion,"
+  echo "ir_run,agent_steps_run,ir_base,agent_steps_base,ns_per_agent_step"
   cat "$out/points.tmp"
 } >"$out/points.csv"
 rm -f "$out/points.tmp"
