@@ -1,12 +1,13 @@
 # Example programs on the public headers. The survival task (Sections 3-5) lives in survival/; its headers are
-# included as "survival/...".
+# included as "survival/...". The survival programs' command lines use CLI11 (Debian's libcli11-dev, header-only).
 find_package(Threads REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)
 
 add_executable(rl_demo rl_demo.cpp)
 target_link_libraries(rl_demo PRIVATE embevo::embevo embevo_settings)
 
-foreach(program survival transfer analyze scene bounds learning_curves)
+foreach(program survival transfer analyze scene bounds learning_curves config_doc)
   add_executable(${program} survival/${program}.cpp)
   target_include_directories(${program} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${program} PRIVATE embevo::embevo embevo_settings Threads::Threads)
+  target_link_libraries(${program} PRIVATE embevo::embevo embevo_settings Threads::Threads CLI11::CLI11)
 endforeach()

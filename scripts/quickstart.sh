@@ -9,6 +9,6 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$root/build" -j "$jobs" --target survival analyze transfer
 out="$root/out/quickstart"
-"$root/build/examples/survival" --selection both --runs 4 --generations 100 --threads "$jobs" --out "$out"
+"$root/build/examples/survival" --selection both --runs 4 --generations 100 --threads "$jobs" --out "$out" --force
 "$root/scripts/figures.sh" "$out" "$root/build"
 echo "quickstart: outputs in $out, figures in $out/figures"

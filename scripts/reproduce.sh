@@ -10,8 +10,8 @@ threads=${1:-$(nproc 2>/dev/null || echo 2)}
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$root/build" -j "$threads" --target survival transfer analyze
 "$root/build/examples/survival" --selection both --runs 20 --generations 400 --threads "$threads" --seed 1 \
-  --out "$root/out/paper"
+  --out "$root/out/paper" --force
 "$root/build/examples/transfer" --runs 20 --trials 100 --phase1 100 --phase2 100 --threads "$threads" --seed 1 \
-  --out "$root/out/paper-transfer"
+  --out "$root/out/paper-transfer" --force
 cp "$root/out/paper-transfer/transfer.csv" "$root/out/paper/transfer.csv"
 "$root/scripts/figures.sh" "$root/out/paper" "$root/build"

@@ -9,13 +9,14 @@ target_compile_options(embevo_catch_main PRIVATE -Wno-error=maybe-uninitialized)
 target_include_directories(embevo_catch_main PUBLIC ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(embevo_catch_main PUBLIC EMBEVO_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 find_package(Threads REQUIRED)
-target_link_libraries(embevo_catch_main PUBLIC Threads::Threads)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+target_link_libraries(embevo_catch_main PUBLIC Threads::Threads CLI11::CLI11)
 
 # Tests mirror the headers: tests/<concern>/<component>.cpp tests include/embevo/<concern>/<component>.hpp
 # (and tests/survival/... the survival example's headers). Each file is its own executable and ctest test.
 file(GLOB_RECURSE EMBEVO_TEST_SOURCES CONFIGURE_DEPENDS
   RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
-list(FILTER EMBEVO_TEST_SOURCES EXCLUDE REGEX "^(packaging|support)/|/golden/")
+list(FILTER EMBEVO_TEST_SOURCES EXCLUDE REGEX "^(packaging|support|fuzz)/|/golden/|^survival/programs/")
 foreach(source IN LISTS EMBEVO_TEST_SOURCES)
   string(REGEX REPLACE "\\.cpp$" "" name ${source})
   string(REPLACE "/" "_" name "test_${name}")
@@ -23,6 +24,13 @@ foreach(source IN LISTS EMBEVO_TEST_SOURCES)
   target_link_libraries(${name} PRIVATE embevo_catch_main)
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
+
+# The config fuzzer's seed corpus (tests/fuzz/corpus/config), replayed through the fuzz target without libFuzzer:
+# the target's oracle holds for every seed, in this build and under the sanitizers (tests/fuzz/run.sh fuzzes).
+add_executable(test_fuzz_config_corpus fuzz/config_fuzzer.cpp fuzz/replay_main.cpp)
+target_include_directories(test_fuzz_config_corpus PRIVATE ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_fuzz_config_corpus PRIVATE embevo::embevo embevo_settings)
+add_test(NAME test_fuzz_config_corpus COMMAND test_fuzz_config_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/config)
 
 # The survival programs run end to end on a tiny size (outputs, determinism across threads, errors).
 include(${CMAKE_CURRENT_SOURCE_DIR}/survival/programs.cmake)

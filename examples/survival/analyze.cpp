@@ -3,9 +3,13 @@
 // shaping potentials of the foraging (Figure 6) and mating (Figure 7) modules, evaluated with the library's
 // own RbfPotential on the genotypes' parameters. Writes OUT/analysis/*.csv; scripts/plot_figures.py draws them.
 #include "survival/config/survival_config.hpp"
+#include "survival/config/config_file.hpp"
 #include "survival/experiment/command_line.hpp"
-#include "survival/experiment/outputs.hpp"
+#include "survival/experiment/program_options.hpp"
+#include "survival/input/population_file.hpp"
+#include "survival/input/read_file.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/output/output_folder.hpp"
 
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/features/feature_state.hpp>
@@ -23,8 +27,6 @@
 
 namespace {
 
-using survival::ConfigError;
-
 struct Population {
   std::string selection;
   int run = 0;
@@ -33,16 +35,22 @@ struct Population {
   double matings_mean = 0.0;
 };
 
-std::vector<Population> load_populations(const std::filesystem::path& dir, int genes) {
+std::vector<Population> load_populations(const std::filesystem::path& dir, const embevo::GenotypeLayout& layout) {
   std::vector<Population> all;
-  if (!std::filesystem::is_directory(dir)) throw ConfigError(dir.string() + ": no populations folder (run survival first)");
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  std::error_code error;
+  if (!std::filesystem::is_directory(dir, error)) {
+    throw survival::InputError(survival::printable(dir.string(), 300) + ": no populations folder (run survival first)");
   }
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+    if (entry.path().extension() == ".json" && !survival::is_temporary_name(entry.path().filename().string())) {
+      files.push_back(entry.path());
+    }
+  }
+  if (error) throw survival::InputError(survival::printable(dir.string(), 300) + ": cannot list the folder (" + error.message() + ")");
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
-    survival::PopulationFile file = survival::read_population_file(f, genes);
+    survival::PopulationFile file = survival::read_population_file(f, layout);
     Population p{file.selection, file.run, file.generation, std::move(file.genotypes), 0.0};
     double matings = 0.0;
     for (const int m : file.matings) matings += m;
@@ -70,19 +78,19 @@ double foraging_energy(std::span<const double> w, double x3, double x4, double x
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    if (argc != 2 || std::string(argv[1]) == "--help") {
-      std::fputs("usage: analyze OUT_DIR   (the --out folder of a survival run)\n", argc == 2 ? stdout : stderr);
-      return argc == 2 ? 0 : 2;
-    }
-    const std::filesystem::path out(argv[1]);
-    survival::SurvivalConfig config;
-    survival::merge_config_file(config, (out / "config.json").string());
+  return survival::run_program("analyze", [&](survival::ProgramState& state) {
+    survival::ProgramOptions o;
+    survival::CommandLine cli("analyze", survival::program_description("analyze"));
+    survival::define_program("analyze", cli, o);
+    if (!cli.parse(argc, argv)) return 0;
+    const std::filesystem::path out(o.folder);
+    const survival::FolderReadLock reading(out);  // refused while a job still writes into the folder
+    const survival::SurvivalConfig config = survival::load_config_file((out / "config.json").string());
     const auto layout = embevo::paper_genotype_layout(config.genotype);
     const auto& w_seg = layout.segment(embevo::paper_segment::w);
     const auto& vf_seg = layout.segment(embevo::paper_segment::v_foraging);
     const auto& vm_seg = layout.segment(embevo::paper_segment::v_mating);
-    const auto populations = load_populations(out / "populations", layout.size());
+    const auto populations = load_populations(out / "populations", layout);
     const double e_max = config.evolution.max_energy;
     const auto& enc = config.encoder;
 
@@ -182,15 +190,19 @@ int main(int argc, char** argv) {
         }
       }
     }
+    // analysis/ holds only these three files, each replaced whole: a second analyze of the same folder rewrites
+    // them (the same bytes, unless the folder's populations changed).
     const auto dir = out / "analysis";
-    std::filesystem::create_directories(dir);
+    std::error_code error;
+    state.started = true;
+    if (std::filesystem::create_directory(dir, error)) survival::detail::sync_folder(out);
+    if (error) throw survival::OutputError(survival::printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
+    survival::remove_stale_temporaries(dir);
     survival::write_file_atomically(dir / "fig5_selection_policy.csv", fig5);
     survival::write_file_atomically(dir / "fig6_foraging_potential.csv", fig6);
     survival::write_file_atomically(dir / "fig7_mating_potential.csv", fig7);
-    std::fprintf(stderr, "analyze: %zu populations read; wrote %s\n", populations.size(), dir.string().c_str());
+    std::fprintf(stderr, "analyze: %zu populations read; wrote %s\n", populations.size(),
+                 survival::printable(dir.string(), 300).c_str());
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "analyze: error: %s\n", e.what());
-    return 2;
-  }
+  });
 }

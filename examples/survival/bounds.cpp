@@ -7,7 +7,10 @@
 #include "survival/bounds/controllers.hpp"
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/command_line.hpp"
+#include "survival/experiment/program_options.hpp"
+#include "survival/input/read_file.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/output/output_folder.hpp"
 
 #include <embevo/random/xoshiro256.hpp>
 
@@ -26,17 +29,6 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: bounds [options]
-  --config FILE        JSON merged over the paper's settings (docs/CONFIG.md): the model variant to bound
-  --lifetimes N        lifetimes per controller (default 400), each from a fresh arena
-  --controllers LIST   comma-separated (default: all): oracle_forager, camera_escape, camera,
-                       memoryless_random30, memoryless, random, oracle_mater
-  --threads T          lifetimes in parallel (outputs do not depend on T)
-  --seed S             master seed (default 1)
-  --out DIR            output folder (default out)
-  --quiet              no progress output
-)";
-
 std::vector<std::string> split(const std::string& list) {
   std::vector<std::string> out;
   std::stringstream in(list);
@@ -47,25 +39,21 @@ std::vector<std::string> split(const std::string& list) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    survival::SurvivalConfig config;
-    int lifetimes = 400;
+  return survival::run_program("bounds", [&](survival::ProgramState& state) {
+    survival::ProgramOptions o;
+    survival::CommandLine cli("bounds", survival::program_description("bounds"));
+    survival::define_program("bounds", cli, o);
+    if (!cli.parse(argc, argv)) return 0;
+    const survival::SurvivalConfig config = cli.resolve();
+    const int lifetimes = o.lifetimes;
     std::vector<std::string> names;
     for (const auto& c : survival::bounds::kControllers) names.emplace_back(c.name);
-    const auto options =
-        survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
-          if (flag == "--lifetimes") {
-            lifetimes = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 10000000));
-          } else if (flag == "--controllers") {
-            names = split(value());
-          } else {
-            return false;
-          }
-          return true;
-        });
+    if (cli.given("--controllers")) names = split(o.controllers);  // each name checked by the option
     std::vector<survival::bounds::AnyController> controllers;
     for (const auto& n : names) controllers.push_back(survival::bounds::make_controller(n, config.task));
     (void)survival::Arena(survival::arena_setup(config), 0);  // the whole arena configuration, before any output
+    const survival::OutputFolder out = survival::OutputFolder::open(cli.out(), cli.existing_output());
+    state.started = true;
     const int steps = config.evolution.num_time_sharings * config.evolution.time_sharing_steps;
 
     // tallies[controller][lifetime] = per robot
@@ -101,7 +89,7 @@ int main(int argc, char** argv) {
     summary["steps"] = steps;
     summary["master_seed"] = config.run.seed;
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-    if (!options.quiet) std::printf("%-22s %10s %10s %10s %10s\n", "controller", "captures", "matings", "alive", "blocked");
+    if (!cli.quiet()) std::printf("%-22s %10s %10s %10s %10s\n", "controller", "captures", "matings", "alive", "blocked");
     for (std::size_t c = 0; c < controllers.size(); ++c) {
       double captures = 0, captures2 = 0, matings = 0, alive = 0, blocked = 0, moves = 0;
       double n = 0;
@@ -129,19 +117,14 @@ int main(int argc, char** argv) {
                       {"matings_per_lifetime", matings / n},
                       {"survived_fraction", alive / n},
                       {"blocked_move_fraction", moves > 0 ? blocked / moves : 0.0}});
-      if (!options.quiet) {
+      if (!cli.quiet()) {
         std::printf("%-22s %10.2f %10.2f %10.2f %10.3f\n", names[c].c_str(), mean, matings / n, alive / n,
                     moves > 0 ? blocked / moves : 0.0);
       }
     }
     summary["controllers"] = rows;
-    const std::filesystem::path out(options.out);
-    std::filesystem::create_directories(out);
     survival::write_file_atomically(out / "bounds.csv", csv);
     survival::write_file_atomically(out / "bounds_summary.json", summary.dump(2) + "\n");
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bounds: error: %s\n", e.what());
-    return 2;
-  }
+  });
 }

@@ -6,8 +6,12 @@
 // see how the same genotypes learn there. Writes learning_curve.csv and prints it.
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/command_line.hpp"
-#include "survival/experiment/outputs.hpp"
+#include "survival/experiment/preflight.hpp"
+#include "survival/experiment/program_options.hpp"
+#include "survival/input/population_file.hpp"
+#include "survival/input/read_file.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/output/output_folder.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/genotype.hpp>
@@ -27,17 +31,6 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: learning_curves --population FILE [options]
-  --population FILE   a saved population (a survival run's populations/*.json)
-  --config FILE       JSON merged over the paper's settings: the reading to test under (docs/CONFIG.md)
-  --trials N          test lifetimes (default 100); trial k uses agent k mod N_va of every robot
-  --bin N             steps per bin of the curve (default 100)
-  --threads T         trials in parallel (outputs do not depend on T)
-  --seed S            master seed of the arenas (default 1)
-  --out DIR           output folder (default out)
-  --quiet             do not print the curve
-)";
-
 struct Bins {
   std::vector<double> captures;
   std::vector<double> matings;
@@ -47,36 +40,28 @@ struct Bins {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    survival::SurvivalConfig config;
-    std::string population;
-    int trials = 100;
-    int bin = 100;
-    const auto options =
-        survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
-          if (flag == "--population") {
-            population = value();
-          } else if (flag == "--trials") {
-            trials = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 10000000));
-          } else if (flag == "--bin") {
-            bin = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 10000000));
-          } else {
-            return false;
-          }
-          return true;
-        });
-    if (population.empty()) throw survival::ConfigError("--population: expected a population file (see --help)");
+  return survival::run_program("learning_curves", [&](survival::ProgramState& state) {
+    survival::ProgramOptions o;
+    survival::CommandLine cli("learning_curves", survival::program_description("learning_curves"));
+    survival::define_program("learning_curves", cli, o);
+    if (!cli.parse(argc, argv)) return 0;
+    const survival::SurvivalConfig config = cli.resolve();
+    const std::string population = o.population;
+    const int trials = o.trials;
+    const int bin = o.bin;
     const auto layout = embevo::paper_genotype_layout(config.genotype);
-    const survival::PopulationFile file = survival::read_population_file(population, layout.size());
+    const survival::PopulationFile file = survival::read_population_file(population, layout);
     const int robots = config.robots;
     if (file.genotypes.size() % static_cast<std::size_t>(robots) != 0) {
-      throw survival::ConfigError(population + ": " + std::to_string(file.genotypes.size()) +
-                                  " genotypes do not split into " + std::to_string(robots) + " robots");
+      throw survival::InputError(survival::printable(population, 300) + ": " + std::to_string(file.genotypes.size()) +
+                                 " genotypes do not split into robots = " + std::to_string(robots) + " subpopulations");
     }
     const int per_robot = static_cast<int>(file.genotypes.size()) / robots;
     const int steps = config.evolution.num_time_sharings * config.evolution.time_sharing_steps;
     const int bins = (steps + bin - 1) / bin;
-    (void)survival::SurvivalWorld(config, layout, 0);  // the whole configuration, before any work
+    survival::check_runnable(config);  // the whole configuration, before any work
+    const survival::OutputFolder out = survival::OutputFolder::open(cli.out(), cli.existing_output());
+    state.started = true;
 
     std::vector<Bins> per_trial(static_cast<std::size_t>(trials));
     std::atomic<int> next{0};
@@ -117,7 +102,7 @@ int main(int argc, char** argv) {
 
     // Per bin: captures and matings per robot and per `bin` steps of control, mean over trials +- standard error.
     std::string csv = "bin_start,bin_end,captures_per_bin,captures_se,matings_per_bin,matings_se,alive_fraction\n";
-    if (!options.quiet) std::printf("%10s %18s %18s %8s\n", "steps", "captures/bin", "matings/bin", "alive");
+    if (!cli.quiet()) std::printf("%10s %18s %18s %8s\n", "steps", "captures/bin", "matings/bin", "alive");
     for (int i = 0; i < bins; ++i) {
       const auto bi = static_cast<std::size_t>(i);
       const int width = std::min(bin, steps - i * bin);
@@ -141,17 +126,12 @@ int main(int argc, char** argv) {
       std::snprintf(line, sizeof line, "%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g\n", i * bin, i * bin + width, c / n, se(c, c2),
                     m / n, se(m, m2), alive / n);
       csv += line;
-      if (!options.quiet) {
+      if (!cli.quiet()) {
         std::printf("%4d-%-5d %9.2f ± %5.2f %9.2f ± %5.2f %8.3f\n", i * bin, i * bin + width, c / n, se(c, c2), m / n,
                     se(m, m2), alive / n);
       }
     }
-    const std::filesystem::path out(options.out);
-    std::filesystem::create_directories(out);
     survival::write_file_atomically(out / "learning_curve.csv", csv);
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "learning_curves: error: %s\n", e.what());
-    return 2;
-  }
+  });
 }

@@ -1,9 +1,12 @@
 // scene: runs the survival world for a while under evolving agents and writes one snapshot of the arena as
 // JSON (robot poses, LEDs, what each robot sees, battery packs, the geometry), for scripts/plot_scene.py to
-// draw (docs/MODEL.md's picture). Usage: scene [--steps N] [--seed S] [--config FILE] [--file FILE.json]
+// draw (docs/MODEL.md's picture). Usage: scene [--steps N] [--seed S] [--config FILE] [--file FILE.json] [--force]
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/command_line.hpp"
 #include "survival/experiment/evolution_run.hpp"
+#include "survival/experiment/preflight.hpp"
+#include "survival/experiment/program_options.hpp"
+#include "survival/input/read_file.hpp"
 #include "survival/output/atomic_file.hpp"
 #include "survival/task/survival_world.hpp"
 
@@ -12,24 +15,35 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 int main(int argc, char** argv) {
-  try {
-    survival::SurvivalConfig config;
-    long steps = 20000;
-    std::string file = "scene.json";
-    survival::parse_command_line(argc, argv, config, "usage: scene [--steps N] [--seed S] [--config FILE] [--file F]\n",
-                                 [&](const std::string& flag, auto&& value) {
-                                   if (flag == "--steps") {
-                                     steps = survival::detail::parse_integer(flag, value(), 0, 1000000000);
-                                   } else if (flag == "--file") {
-                                     file = value();
-                                   } else {
-                                     return false;
-                                   }
-                                   return true;
-                                 });
+  return survival::run_program("scene", [&](survival::ProgramState& state) {
+    survival::ProgramOptions o;
+    survival::CommandLine cli("scene", survival::program_description("scene"));
+    survival::define_program("scene", cli, o);
+    if (!cli.parse(argc, argv)) return 0;
+    const survival::SurvivalConfig config = cli.resolve();
+    survival::check_runnable(config);
+    const long steps = o.steps;
+    const std::string file = o.file;
+    // The snapshot never replaces a file unless asked to (--force), and its folder must exist.
+    {
+      std::error_code error;
+      const auto status = std::filesystem::symlink_status(file, error);
+      if (status.type() == std::filesystem::file_type::directory) {
+        throw survival::InputError(survival::printable(file, 300) + ": is a folder (--file expects a file name)");
+      }
+      if (std::filesystem::exists(status) && !o.replace_file) {
+        throw survival::InputError(survival::printable(file, 300) + ": exists; add --force to replace it, or choose "
+                                   "another --file");
+      }
+      const auto parent = std::filesystem::path(file).parent_path();
+      if (!parent.empty() && !std::filesystem::is_directory(parent, error)) {
+        throw survival::InputError(survival::printable(file, 300) + ": no such folder for the --file");
+      }
+    }
     const auto layout = embevo::paper_genotype_layout(config.genotype);
     const std::uint64_t seed = survival::run_seed(config.run.seed, 0);
     survival::SurvivalWorld world(config, layout, survival::world_seed(seed));
@@ -66,11 +80,9 @@ int main(int argc, char** argv) {
     }
     auto& batteries = j["batteries"] = nlohmann::ordered_json::array();
     for (const auto& b : world.batteries().positions()) batteries.push_back({b.x, b.y});
+    state.started = true;
     survival::write_file_atomically(file, j.dump(1) + "\n");
-    std::fprintf(stderr, "scene: step %ld written to %s\n", steps, file.c_str());
+    std::fprintf(stderr, "scene: step %ld written to %s\n", steps, survival::printable(file, 300).c_str());
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "scene: error: %s\n", e.what());
-    return 2;
-  }
+  });
 }

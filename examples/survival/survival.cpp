@@ -6,7 +6,10 @@
 #include "survival/experiment/evolution_run.hpp"
 #include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
+#include "survival/experiment/preflight.hpp"
+#include "survival/experiment/program_options.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/output/output_folder.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -19,21 +22,9 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace {
-
-constexpr const char* kUsage = R"(usage: survival [options]
-  --selection S     embodied (default), centralized or both
-  --config FILE     JSON merged over the paper's settings (docs/CONFIG.md)
-  --generations N   generations per run (paper: 400)
-  --runs N          independent runs (paper: 20), seeds derived from --seed
-  --threads T       runs in parallel (outputs do not depend on T)
-  --seed S          master seed (default 1)
-  --agents N        virtual agents per robot (paper: 20)
-  --save-every K    save populations every K generations (default 50; 0: only the figures' and the last)
-  --out DIR         output folder (default out)
-  --quiet           no progress line
-)";
 
 nlohmann::ordered_json final_figures(const survival::RunResult& r) {
   nlohmann::ordered_json j;
@@ -55,23 +46,31 @@ nlohmann::ordered_json final_figures(const survival::RunResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    survival::SurvivalConfig config;
-    const auto options = survival::parse_command_line(argc, argv, config, kUsage,
-                                                      [](const std::string&, auto&&) { return false; });
-    const auto jobs = survival::make_jobs(config, options.selections);
-    // Validate the whole configuration before any output is written or long work starts: a world, the
-    // scheduler (its own checks, make_agent and begin_lifetime) for each selection scheme.
+  return survival::run_program("survival", [&](survival::ProgramState& state) {
+    survival::ProgramOptions o;
+    survival::CommandLine cli("survival", survival::program_description("survival"));
+    survival::define_program("survival", cli, o);
+    if (!cli.parse(argc, argv)) return 0;
+    survival::SurvivalConfig config = cli.resolve();
+    // The schemes to run: --selection when given, else the config's own.
+    std::vector<std::string> selections;
+    if (o.selection == "both") {
+      selections = {"embodied", "centralized"};
+    } else if (!o.selection.empty()) {
+      selections = {o.selection};
+    } else {
+      selections = {config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized"};
+    }
+    const auto jobs = survival::make_jobs(config, selections);
+    // Everything that can fail is checked before any output is written or long work starts: each scheme's
+    // configuration whole, then a world and the scheduler built from it; then the output folder.
     for (const auto& job : jobs) {
       if (job.run != 0) continue;
-      const auto layout = embevo::paper_genotype_layout(job.config.genotype);
-      survival::SurvivalWorld world(job.config, layout, 0);
-      embevo::EmbodiedEvolution<survival::SurvivalWorld> probe(world, layout, job.config.evolution, 0);
+      cli.check(job.config);
+      survival::check_runnable(job.config);
     }
-    const std::filesystem::path out(options.out);
-    std::error_code error;
-    std::filesystem::create_directories(out, error);
-    if (error) throw survival::OutputError(out.string() + ": cannot create the output folder");
+    const survival::OutputFolder out = survival::OutputFolder::open(cli.out(), cli.existing_output());
+    state.started = true;
     // run.threads does not change any result, so config.json records the default (summary.json has the count):
     // the same run gives the same config.json whatever --threads is.
     survival::SurvivalConfig written = jobs.front().config;
@@ -80,8 +79,8 @@ int main(int argc, char** argv) {
 
     const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
     const auto start = std::chrono::steady_clock::now();
-    const auto results = survival::run_jobs(jobs, config.run.threads, options.quiet, [&](const survival::RunResult& r) {
-      survival::write_populations(out, r, layout);
+    const auto results = survival::run_jobs(jobs, config.run.threads, cli.quiet(), [&](const survival::RunResult& r) {
+      survival::write_populations(out.path(), r, layout);
     });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -100,7 +99,7 @@ int main(int argc, char** argv) {
 
     nlohmann::ordered_json summary;
     summary["program"] = "survival";
-    summary["selections"] = options.selections;
+    summary["selections"] = selections;
     summary["master_seed"] = config.run.seed;
     summary["threads"] = config.run.threads;
     summary["wall_seconds"] = wall;
@@ -122,10 +121,8 @@ int main(int argc, char** argv) {
     survival::write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
     std::fprintf(stderr, "survival: %zu run(s), %lld agent-steps in %.1f s (%.2f M agent-steps/s); outputs in %s\n",
                  results.size(), static_cast<long long>(agent_steps), wall,
-                 wall > 0 ? static_cast<double>(agent_steps) / wall / 1e6 : 0.0, out.string().c_str());
+                 wall > 0 ? static_cast<double>(agent_steps) / wall / 1e6 : 0.0,
+                 survival::printable(out.path().string(), 300).c_str());
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "survival: error: %s\n", e.what());
-    return 2;
-  }
+  });
 }

@@ -7,7 +7,10 @@
 #include "survival/experiment/command_line.hpp"
 #include "survival/experiment/evolution_run.hpp"
 #include "survival/experiment/outputs.hpp"
+#include "survival/experiment/preflight.hpp"
+#include "survival/experiment/program_options.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/output/output_folder.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -27,18 +30,6 @@
 #include <vector>
 
 namespace {
-
-constexpr const char* kUsage = R"(usage: transfer [options]
-  --config FILE       JSON merged over the paper's settings (docs/CONFIG.md)
-  --phase1 N          generations with 4 robots in the large arena (paper: 100)
-  --phase2 N          further generations of 2 subpopulations in the small arena (paper: 100)
-  --trials N          test lifetimes per condition (paper: 100)
-  --runs N            independent transfer experiments (default 1), seeds derived from --seed
-  --threads T         runs in parallel (outputs do not depend on T)
-  --seed S            master seed (default 1)
-  --out DIR           output folder (default out)
-  --quiet             no progress output
-)";
 
 struct TrialResult {
   int matings = 0;
@@ -157,26 +148,43 @@ nlohmann::ordered_json mean_std_json(const std::vector<double>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    survival::SurvivalConfig config;
-    int phase1 = 100;
-    int phase2 = 100;
-    int trials = 100;
-    const auto options = survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
-      if (flag == "--phase1") phase1 = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
-      else if (flag == "--phase2") phase2 = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
-      else if (flag == "--trials") trials = static_cast<int>(survival::detail::parse_integer(flag, value(), 1, 100000000));
-      else return false;
-      return true;
-    });
+  return survival::run_program("transfer", [&](survival::ProgramState& state) {
+    survival::ProgramOptions o;
+    survival::CommandLine cli("transfer", survival::program_description("transfer"));
+    survival::define_program("transfer", cli, o);
+    if (!cli.parse(argc, argv)) return 0;
+    const int phase1 = o.phase1;
+    const int phase2 = o.phase2;
+    const int trials = o.trials;
+    const survival::SurvivalConfig config = cli.resolve();
     const survival::SurvivalConfig small = survival::small_arena(config);
-    const std::filesystem::path out(options.out);
-    std::filesystem::create_directories(out);
+    // Both phases' configurations whole (phase 2: Section 5's small arena), and what the run builds from them,
+    // before any output.
+    {
+      survival::SurvivalConfig c1 = config;
+      c1.evolution.generations = phase1;
+      survival::SurvivalConfig c2 = small;
+      c2.evolution.generations = phase2;
+      try {
+        cli.check(c1);
+      } catch (const survival::ConfigError& e) {
+        throw survival::ConfigError(e.key(), e.detail() + " (phase 1, --phase1 generations)", e.file());
+      }
+      try {
+        cli.check(c2);
+      } catch (const survival::ConfigError& e) {
+        throw survival::ConfigError(e.key(), e.detail() + " (phase 2, in Section 5's small arena: 1.25 x 1.75 m, "
+                                    "2 robots, 6 packs)", e.file());
+      }
+      survival::check_runnable(c1);
+      survival::check_runnable(c2);
+    }
+    const survival::OutputFolder out = survival::OutputFolder::open(cli.out(), cli.existing_output());
+    state.started = true;
     // run.threads changes no result, so config.json records the default (as survival's does).
     survival::SurvivalConfig written = config;
     written.run.threads = survival::RunConfig{}.threads;
     survival::write_file_atomically(out / "config.json", survival::config_json(written));
-
     const auto start = std::chrono::steady_clock::now();
     std::vector<TransferRun> runs(static_cast<std::size_t>(config.run.runs));
     std::atomic<int> next{0};
@@ -186,7 +194,7 @@ int main(int argc, char** argv) {
       for (int i = next.fetch_add(1); i < config.run.runs; i = next.fetch_add(1)) {
         try {
           runs[static_cast<std::size_t>(i)] = run_transfer(config, small, phase1, phase2, trials, i);
-          if (!options.quiet) std::fprintf(stderr, "transfer: run %d done\n", i);
+          if (!cli.quiet()) std::fprintf(stderr, "transfer: run %d done\n", i);
         } catch (...) {
           std::lock_guard<std::mutex> guard(lock);
           if (!failure) failure = std::current_exception();
@@ -238,10 +246,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "transfer: matings with shaping %.2f ± %.2f, without %.2f ± %.2f (%.0f s); outputs in %s\n",
                  summary["matings_with_shaping"]["mean"].get<double>(), summary["matings_with_shaping"]["std"].get<double>(),
                  summary["matings_without_shaping"]["mean"].get<double>(),
-                 summary["matings_without_shaping"]["std"].get<double>(), wall, out.string().c_str());
+                 summary["matings_without_shaping"]["std"].get<double>(), wall,
+                 survival::printable(out.path().string(), 300).c_str());
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "transfer: error: %s\n", e.what());
-    return 2;
-  }
+  });
 }

@@ -10,6 +10,8 @@
 #   MODE=golden   Requires every file of FILES in OUT to be byte-identical to its copy in GOLDEN; with the
 #                 environment variable EMBEVO_UPDATE_GOLDEN set, copies them to GOLDEN instead (after a deliberate
 #                 model change, explained in the commit).
+#   MODE=generated  Runs PROGRAM, writes its standard output to OUT and requires it to equal the file EXPECTED
+#                 (a generated document, such as docs/CONFIG.md); with EMBEVO_UPDATE_GOLDEN set, copies it there.
 #   MODE=error    Writes CONFIG_TEXT (if given) to CONFIG_FILE, runs PROGRAM with ARGS, and requires a non-zero
 #                 exit code, exactly one line on stderr containing every item of EXPECT_IN_STDERR, and that
 #                 the folder NOT_CREATED (if given) does not exist afterwards.
@@ -141,6 +143,24 @@ elseif(MODE STREQUAL "error")
   endif()
   message(STATUS "rejected as expected (exit ${result}): ${line}")
 
+elseif(MODE STREQUAL "generated")
+  require_defined(PROGRAM EXPECTED OUT)
+  execute_process(COMMAND "${PROGRAM}" RESULT_VARIABLE result OUTPUT_FILE "${OUT}" ERROR_VARIABLE errors)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "${PROGRAM} exited with ${result}:\n${errors}")
+  endif()
+  if(DEFINED ENV{EMBEVO_UPDATE_GOLDEN})
+    file(COPY_FILE "${OUT}" "${EXPECTED}")
+    message(WARNING "updated ${EXPECTED}")
+  else()
+    execute_process(COMMAND "${CMAKE_COMMAND}" -E compare_files "${OUT}" "${EXPECTED}" RESULT_VARIABLE differ)
+    if(NOT differ EQUAL 0)
+      message(FATAL_ERROR "${EXPECTED} is not what ${PROGRAM} generates (${OUT}); regenerate it with "
+                          "\"${PROGRAM} > ${EXPECTED}\" (or EMBEVO_UPDATE_GOLDEN=1 ctest -R config_doc)")
+    endif()
+  endif()
+  message(STATUS "${EXPECTED} is up to date")
+
 else()
-  message(FATAL_ERROR "compare_outputs.cmake: unknown MODE \"${MODE}\" (run, compare, golden, csv, error)")
+  message(FATAL_ERROR "compare_outputs.cmake: unknown MODE \"${MODE}\" (run, compare, golden, csv, generated, error)")
 endif()

@@ -8,6 +8,7 @@
 #include "survival/experiment/evolution_run.hpp"
 #include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
+#include "survival/input/read_file.hpp"
 #include "survival/output/atomic_file.hpp"
 
 #include <catch2/catch.hpp>
@@ -39,7 +40,7 @@ void check_or_update(const std::string& name, const std::string& produced) {
     WARN("updated " << path.string());
     return;
   }
-  const std::string expected = survival::read_file(path);
+  const std::string expected = survival::read_input_file(path, "golden file", std::size_t{64} << 20);
   INFO("golden file " << path.string() << " (regenerate with EMBEVO_UPDATE_GOLDEN=1 after a deliberate model change)");
   CHECK(produced == expected);
 }

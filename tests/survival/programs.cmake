@@ -70,7 +70,7 @@ function(embevo_add_survival_program_tests)
     COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
       "-DCONFIG_FILE=${dir}/unknown_key.json" "-DCONFIG_TEXT={\"vision\": {\"fov\": 70}}"
       "-DARGS=--config|${dir}/unknown_key.json|--out|${bad}|--quiet"
-      "-DEXPECT_IN_STDERR=${dir}/unknown_key.json|\"vision.fov\"" "-DNOT_CREATED=${bad}" -P ${script})
+      "-DEXPECT_IN_STDERR=${dir}/unknown_key.json|vision.fov: unknown key" "-DNOT_CREATED=${bad}" -P ${script})
   add_test(NAME survival_program_rejects_wrong_config_type
     COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
       "-DCONFIG_FILE=${dir}/wrong_type.json" "-DCONFIG_TEXT={\"evolution\": {\"generations\": \"many\"}}"
@@ -189,6 +189,21 @@ function(embevo_add_survival_program_tests)
     set_tests_properties(analyze_program_${name} PROPERTIES FIXTURES_REQUIRED analyze_program_out)
   endforeach()
   # analyze writes into the threads1 folder, which the comparison reads (it does not look into analysis/).
+
+  # Bad input to the real programs (tests/survival/programs/bad_inputs.cpp): exit code 2, one line, nothing left.
+  add_executable(test_survival_programs_bad_inputs ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/programs/bad_inputs.cpp)
+  target_link_libraries(test_survival_programs_bad_inputs PRIVATE embevo_catch_main)
+  add_dependencies(test_survival_programs_bad_inputs survival transfer analyze scene bounds learning_curves)
+  add_test(NAME test_survival_programs_bad_inputs COMMAND test_survival_programs_bad_inputs)
+  set_tests_properties(test_survival_programs_bad_inputs PROPERTIES
+    ENVIRONMENT "EMBEVO_PROGRAM_DIR=$<TARGET_FILE_DIR:survival>")
+
+  # docs/CONFIG.md is generated from the config description (config_doc): the committed file must be its output.
+  if(TARGET config_doc)
+    add_test(NAME config_doc_matches_docs_CONFIG_md
+      COMMAND ${CMAKE_COMMAND} -DMODE=generated "-DPROGRAM=$<TARGET_FILE:config_doc>"
+        "-DEXPECTED=${PROJECT_SOURCE_DIR}/docs/CONFIG.md" "-DOUT=${dir}/CONFIG.md" -P ${script})
+  endif()
 endfunction()
 
 if(TARGET survival)

@@ -1,123 +1,373 @@
-// The programs' shared command line: --config FILE merged over the paper preset, then the common knobs.
-// Every error is one line naming the flag, key or file, and what was expected (ConfigError).
+// The survival programs' command line, on CLI11 (Debian's libcli11-dev): typed, range-checked options and a
+// generated --help. What every program shares:
+//   --config FILE   a JSON config applied over the paper's settings (docs/CONFIG.md);
+//   model flags     --generations, --runs, --threads, --seed, --agents, --save-every: each sets one config key,
+//                   with that key's range, and overrides the file only when it is given;
+//   --out DIR       the output folder, which must be empty or new; --force empties it first (the scale-out work
+//                   will add --resume and --merge as alternatives to --force: ExistingOutput);
+//   --quiet         no progress output.
+// Values are parsed strictly (decimal digits only: no sign, no spaces, no hex), a value that looks like an option
+// ("--out --quiet") is refused rather than taken as a name, and every error is one line naming the flag.
+// run_program() turns any failure into "PROGRAM: error: MESSAGE" and exit code 2 (nothing written) or 1 (the
+// outputs had been begun).
 #pragma once
 
 #include "survival/config/config_binder.hpp"
+#include "survival/config/config_file.hpp"
 #include "survival/config/survival_config.hpp"
+#include "survival/config/validation.hpp"
+#include "survival/input/read_file.hpp"
+#include "survival/input/text.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/output/output_folder.hpp"
+
+#include <CLI/CLI.hpp>
 
 #include <nlohmann/json.hpp>
 
-#include <cerrno>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <new>
+#include <optional>
 #include <string>
-#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace survival {
 
-struct CommonOptions {
-  std::string config_file;
-  std::string out = "out";
-  bool quiet = false;
-  std::vector<std::string> selections{"embodied"};
+// A flag that sets one config key, with the key's range (docs/CONFIG.md).
+struct ModelFlag {
+  const char* flag;
+  const char* key;
+  const char* value_name;
+  const char* help;
 };
 
-// Reads a JSON config file and applies it over `config` (keys not given keep their values).
-inline void merge_config_file(SurvivalConfig& config, const std::string& file) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_file(file));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(file + ": malformed JSON (" + std::string(e.what()) + ")");
-  } catch (const OutputError& e) {
-    throw ConfigError(e.what());
-  }
-  if (!j.is_object()) throw ConfigError(file + ": expected a JSON object at the top level");
-  try {
-    auto reader = ConfigBinder::reader(j);
-    describe(reader, config);
-  } catch (const ConfigError& e) {
-    throw ConfigError(file + ": " + e.what());
-  }
+inline const std::vector<ModelFlag>& model_flags() {
+  static const std::vector<ModelFlag> flags = {
+      {"--generations", "evolution.generations", "N", "generations per run"},
+      {"--runs", "run.runs", "N", "independent runs, seeds derived from --seed"},
+      {"--threads", "run.threads", "T", "runs in parallel (no output depends on it)"},
+      {"--seed", "run.seed", "S", "master seed"},
+      {"--agents", "evolution.agents_per_robot", "N", "virtual agents per robot"},
+      {"--save-every", "run.save_every", "K", "save the populations every K generations (0: only the figures' and the last)"},
+  };
+  return flags;
 }
 
 namespace detail {
 
-inline long long parse_integer(std::string_view flag, const std::string& text, long long lo, long long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
-    throw ConfigError(std::string(flag) + ": expected an integer in [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "], got \"" + text + "\"");
+// Every key's documented entry (range text, default), from the one description.
+inline const std::vector<KeyEntry>& key_entries() {
+  static const std::vector<KeyEntry> entries = [] {
+    std::vector<KeyEntry> e;
+    SurvivalConfig c;
+    auto documenter = ConfigBinder::documenter(e);
+    describe(documenter, c);
+    return e;
+  }();
+  return entries;
+}
+
+inline const KeyEntry& key_entry(const std::string& key) {
+  for (const auto& e : key_entries()) {
+    if (e.key == key) return e;
+  }
+  throw std::logic_error("no config key " + key);
+}
+
+// A decimal number written with digits only (no sign, space, '+', hex or exponent) that fits 64 bits.
+inline std::optional<std::uint64_t> parse_decimal(const std::string& text) {
+  if (text.empty() || text.size() > 20) return std::nullopt;
+  std::uint64_t v = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    const auto digit = static_cast<std::uint64_t>(c - '0');
+    if (v > (UINT64_MAX - digit) / 10) return std::nullopt;
+    v = v * 10 + digit;
   }
   return v;
 }
 
-inline std::uint64_t parse_seed(const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || text[0] == '-' || *end != '\0' || errno != 0) {
-    throw ConfigError("--seed: expected a non-negative integer, got \"" + text + "\"");
-  }
-  return v;
+// Whether a value looks like an option: "--name" or "-x" (a value was probably forgotten before it).
+inline bool looks_like_option(const std::string& text) {
+  return text.size() >= 2 && text[0] == '-' && !(text[1] >= '0' && text[1] <= '9') && text[1] != '.';
+}
+
+// A flag's value as a message shows it.
+inline std::string shown_value(const std::string& text) {
+  if (looks_like_option(text)) return "the option \"" + printable(text, 40) + "\" (its value is missing)";
+  return "\"" + printable(text, 40) + "\"";
+}
+
+// {"a": {"b": value}} for the key "a.b".
+inline nlohmann::json key_patch(const std::string& key, nlohmann::json value) {
+  const std::size_t dot = key.find('.');
+  if (dot == std::string::npos) return nlohmann::json{{key, std::move(value)}};
+  return nlohmann::json{{key.substr(0, dot), key_patch(key.substr(dot + 1), std::move(value))}};
+}
+
+// Applies a model flag's (valid) number to `config` through the key's description; throws ConfigError.
+inline void apply_key(SurvivalConfig& config, const std::string& key, std::uint64_t value) {
+  const nlohmann::json patch = key_patch(key, value);
+  auto reader = ConfigBinder::reader(patch);
+  describe(reader, config);
 }
 
 }  // namespace detail
 
-// Parses argv. Flags that change the model go into `config` after the config file; `extra` handles a
-// program's own flags (returns true when it consumed the flag and its value).
-template <class Extra>
-CommonOptions parse_command_line(int argc, char** argv, SurvivalConfig& config, const std::string& usage,
-                                 Extra&& extra) {
-  CommonOptions options;
-  std::vector<std::pair<std::string, std::string>> knobs;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw ConfigError(flag + ": expected a value");
-      return argv[++i];
-    };
-    if (flag == "--help" || flag == "-h") {
-      std::fputs(usage.c_str(), stdout);
-      std::exit(0);
-    } else if (flag == "--config") {
-      options.config_file = value();
-    } else if (flag == "--out") {
-      options.out = value();
-    } else if (flag == "--quiet") {
-      options.quiet = true;
-    } else if (flag == "--generations" || flag == "--runs" || flag == "--threads" || flag == "--seed" ||
-               flag == "--save-every" || flag == "--agents") {
-      knobs.emplace_back(flag, value());
-    } else if (flag == "--selection") {
-      const std::string s = value();
-      if (s == "embodied" || s == "centralized") {
-        options.selections = {s};
-      } else if (s == "both") {
-        options.selections = {"embodied", "centralized"};
-      } else {
-        throw ConfigError("--selection: expected embodied, centralized or both, got \"" + s + "\"");
+class CommandLine {
+ public:
+  CommandLine(std::string program, const std::string& description) : app_(description, program), program_(std::move(program)) {
+    app_.footer("Configuration keys, their ranges and these flags: docs/CONFIG.md. Outputs: docs/OUTPUTS.md.");
+    app_.get_formatter()->column_width(30);
+  }
+  CommandLine(const CommandLine&) = delete;
+  CommandLine& operator=(const CommandLine&) = delete;
+
+  [[nodiscard]] CLI::App& app() noexcept { return app_; }
+  [[nodiscard]] const std::string& program() const noexcept { return program_; }
+
+  // --config FILE.
+  void add_config(const std::string& help = "JSON config applied over the paper's settings (docs/CONFIG.md)") {
+    add_text("--config", config_file_, "FILE", help, "a file name");
+  }
+  // --out DIR (default `default_out`) and --force.
+  void add_out(const std::string& default_out = "out") {
+    out_ = default_out;
+    add_text("--out", out_, "DIR", "output folder, new or empty (default " + default_out + ")", "a folder name");
+    app_.add_flag("--force", force_, "empty the output folder first (only a folder of embevo outputs)");
+  }
+  void add_quiet(const std::string& help = "no progress output") { app_.add_flag("--quiet", quiet_, help); }
+
+  // One of model_flags(), by name.
+  void add_model_flag(const std::string& flag) {
+    for (const auto& f : model_flags()) {
+      if (flag != f.flag) continue;
+      const std::string key = f.key;
+      const KeyEntry& entry = detail::key_entry(key);
+      std::string& text = model_text_[flag];
+      app_.add_option(flag, text, std::string(f.help) + " (sets " + key + ", " + entry.expected + "; default " +
+                                      entry.default_json + ")")
+          ->type_name(f.value_name)
+          ->check(CLI::Validator(
+              [key, &entry](std::string& value) -> std::string {
+                const auto v = detail::parse_decimal(value);
+                if (!v) return "expected " + entry.expected + ", got " + detail::shown_value(value);
+                SurvivalConfig probe;
+                try {
+                  detail::apply_key(probe, key, *v);
+                } catch (const ConfigError& e) {
+                  return e.detail();
+                }
+                return "";
+              },
+              "", ""));
+      return;
+    }
+    throw std::logic_error("no model flag " + flag);
+  }
+  void add_model_flags(const std::vector<std::string>& flags) {
+    for (const auto& f : flags) add_model_flag(f);
+  }
+
+  // A program's own integer flag in [lo, hi].
+  void add_integer(const std::string& flag, int& target, int lo, int hi, const std::string& value_name,
+                   const std::string& help) {
+    std::string& text = own_text_[flag];
+    const std::string expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    app_.add_option(flag, text, help + " (" + expected + "; default " + std::to_string(target) + ")")
+        ->type_name(value_name)
+        ->check(CLI::Validator(
+            [expected, lo, hi, &target](std::string& value) -> std::string {
+              const auto v = detail::parse_decimal(value);
+              if (!v || *v < static_cast<std::uint64_t>(lo) || *v > static_cast<std::uint64_t>(hi)) {
+                return "expected " + expected + ", got " + detail::shown_value(value);
+              }
+              target = static_cast<int>(*v);
+              return "";
+            },
+            "", ""));
+  }
+
+  // A program's own non-empty text value (`kind`: "a file name", for the message).
+  void add_text(const std::string& flag, std::string& target, const std::string& value_name, const std::string& help,
+                const std::string& kind) {
+    app_.add_option(flag, target, help)->type_name(value_name)->check(text_check(kind));
+  }
+
+  // A choice among `options`.
+  void add_choice(const std::string& flag, std::string& target, const std::vector<std::string>& options,
+                  const std::string& value_name, const std::string& help) {
+    std::string expected = "one of";
+    for (std::size_t i = 0; i < options.size(); ++i) expected += (i ? ", " : " ") + options[i];
+    app_.add_option(flag, target, help + " (" + expected + ")")
+        ->type_name(value_name)
+        ->check(CLI::Validator(
+            [expected, options](std::string& value) -> std::string {
+              for (const auto& o : options) {
+                if (value == o) return "";
+              }
+              return "expected " + expected + ", got " + detail::shown_value(value);
+            },
+            "", ""));
+  }
+
+  // A required positional argument.
+  void add_positional(const std::string& name, std::string& target, const std::string& help, const std::string& kind) {
+    app_.add_option(name, target, help)->required()->check(text_check(kind));
+  }
+
+  // Parses argv. Returns false when --help was asked for (printed on stdout). Throws InputError, one line naming
+  // the flag, for anything malformed.
+  bool parse(int argc, const char* const* argv) {
+    try {
+      app_.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+      std::fputs(app_.help().c_str(), stdout);
+      return false;
+    } catch (const CLI::CallForAllHelp&) {
+      std::fputs(app_.help().c_str(), stdout);
+      return false;
+    } catch (const CLI::ParseError& e) {
+      throw InputError(printable(reworded(e), 400));
+    }
+    return true;
+  }
+
+  [[nodiscard]] bool given(const std::string& flag) const { return app_.count(flag) > 0; }
+
+  // The configuration: `base`, then --config, then the model flags that were given; validated whole. Throws
+  // ConfigError naming the file and the key (and the flag when one set that key).
+  [[nodiscard]] SurvivalConfig resolve(SurvivalConfig base = {}) const {
+    if (!config_file_.empty()) merge_config_file(base, config_file_);
+    apply_model_flags(base);
+    check(base);
+    return base;
+  }
+
+  // validate() with the messages of resolve().
+  void check(const SurvivalConfig& config) const {
+    try {
+      validate(config);
+    } catch (const ConfigError& e) {
+      for (const auto& f : model_flags()) {
+        if (e.key() == f.key && given(f.flag)) throw ConfigError(e.key(), e.detail() + " (set by " + f.flag + ")");
       }
-    } else if (!extra(flag, value)) {
-      throw ConfigError("unknown option \"" + flag + "\" (see --help)");
+      throw e.in_file(config_file_);
     }
   }
-  if (!options.config_file.empty()) merge_config_file(config, options.config_file);
-  for (const auto& [flag, text] : knobs) {
-    if (flag == "--generations") config.evolution.generations = static_cast<int>(detail::parse_integer(flag, text, 1, 100000000));
-    if (flag == "--runs") config.run.runs = static_cast<int>(detail::parse_integer(flag, text, 1, 1000000));
-    if (flag == "--threads") config.run.threads = static_cast<int>(detail::parse_integer(flag, text, 1, 1024));
-    if (flag == "--save-every") config.run.save_every = static_cast<int>(detail::parse_integer(flag, text, 0, 100000000));
-    if (flag == "--agents") config.evolution.num_virtual_agents = static_cast<int>(detail::parse_integer(flag, text, 1, 100000));
-    if (flag == "--seed") config.run.seed = detail::parse_seed(text);
+
+  // The model flags given, applied over `config`.
+  void apply_model_flags(SurvivalConfig& config) const {
+    for (const auto& f : model_flags()) {
+      const auto it = model_text_.find(f.flag);
+      if (it == model_text_.end() || !given(f.flag)) continue;
+      const auto v = detail::parse_decimal(it->second);
+      if (!v) throw ConfigError(f.flag, "expected " + detail::key_entry(f.key).expected);
+      try {
+        detail::apply_key(config, f.key, *v);
+      } catch (const ConfigError& e) {
+        throw ConfigError(f.flag, e.detail());
+      }
+    }
   }
-  return options;
+
+  [[nodiscard]] const std::string& config_file() const noexcept { return config_file_; }
+  [[nodiscard]] std::filesystem::path out() const { return out_; }
+  [[nodiscard]] ExistingOutput existing_output() const noexcept {
+    return force_ ? ExistingOutput::replace : ExistingOutput::refuse;
+  }
+  [[nodiscard]] bool quiet() const noexcept { return quiet_; }
+  [[nodiscard]] std::string help() const { return app_.help(); }
+
+ private:
+  // CLI11's structural errors in the form of the others: "FLAG: expected ..., got ...".
+  static std::string reworded(const CLI::ParseError& e) {
+    const std::string m = e.what();
+    const auto starts = [&](const std::string& prefix) { return m.rfind(prefix, 0) == 0; };
+    const auto ends = [&](const std::string& suffix) {
+      return m.size() >= suffix.size() && m.compare(m.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    if (dynamic_cast<const CLI::ConversionError*>(&e) != nullptr && starts("Could not convert: ")) {
+      const std::string rest = m.substr(19);
+      const std::size_t eq = rest.find(" = ");
+      if (eq != std::string::npos) {
+        return rest.substr(0, eq) + ": expected no value (it is a flag), got \"" + rest.substr(eq + 3) + "\"";
+      }
+    }
+    if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && ends(" is required")) {
+      return m.substr(0, m.size() - 12) + ": expected a value, got none (it is required)";
+    }
+    if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) != nullptr) {
+      const std::size_t colon = m.find(": ");
+      if (colon != std::string::npos) {
+        const std::string flag = m.substr(0, colon);
+        const std::string rest = m.substr(colon + 2);
+        if (rest.rfind("1 required ", 0) == 0 && rest.size() > 19 && rest.compare(rest.size() - 8, 8, " missing") == 0) {
+          return flag + ": expected a value (" + rest.substr(11, rest.size() - 19) + "), got none";
+        }
+        if (rest.rfind("At Most 1 required but received ", 0) == 0) {
+          return flag + ": expected once, given " + rest.substr(32) + " times";
+        }
+      }
+    }
+    if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+      const std::size_t colon = m.find(": ");
+      if (colon != std::string::npos) {
+        return "unexpected argument " + m.substr(colon + 2) + ": expected only the options of --help";
+      }
+    }
+    return m;
+  }
+
+  static CLI::Validator text_check(const std::string& kind) {
+    return CLI::Validator(
+        [kind](std::string& value) -> std::string {
+          if (value.empty()) return "expected " + kind + ", got an empty string";
+          if (detail::looks_like_option(value)) {
+            return "expected " + kind + ", got " + detail::shown_value(value) + "; write ./" + printable(value, 40) +
+                   " for a name that starts with '-'";
+          }
+          return "";
+        },
+        "", "");
+  }
+
+  CLI::App app_;
+  std::string program_;
+  std::string config_file_;
+  std::string out_;
+  bool force_ = false;
+  bool quiet_ = false;
+  std::map<std::string, std::string> model_text_;  // node-based: CLI11 keeps references to the values
+  std::map<std::string, std::string> own_text_;
+};
+
+// What run_program() tells its body: set `started` once the outputs are begun (exit code 1 instead of 2).
+struct ProgramState {
+  bool started = false;
+};
+
+// The programs' main: runs body(state) and returns its exit code; any exception ends the program with one line
+// on stderr, "PROGRAM: error: MESSAGE", and exit code 2 when nothing had been written (bad input: a flag, a
+// file, a key, the output folder), 1 when the outputs had been begun.
+template <class Body>
+int run_program(const char* program, Body&& body) noexcept {
+  ProgramState state;
+  try {
+    return body(state);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory\n", program);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, printable(e.what(), 2000, false).c_str());
+  } catch (...) {
+    std::fprintf(stderr, "%s: error: unknown failure\n", program);
+  }
+  return state.started ? 1 : 2;
 }
 
 }  // namespace survival

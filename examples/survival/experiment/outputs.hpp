@@ -5,6 +5,7 @@
 
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/evolution_run.hpp"
+#include "survival/input/population_file.hpp"
 #include "survival/output/atomic_file.hpp"
 
 #include <embevo/evolution/genotype.hpp>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -58,44 +60,13 @@ inline std::string population_json(const SavedPopulation& p, const RunResult& re
   for (std::size_t i = 0; i < p.agents.size(); ++i) {
     const AgentSummary& a = p.agents[i];
     nlohmann::ordered_json genes = nlohmann::ordered_json::array();
-    for (const double g : p.genotypes[i]) genes.push_back(std::stod(format_number(g, 9)));
+    // The gene as its 9 significant digits read back (strtod, which, unlike std::stod, takes a subnormal).
+    for (const double g : p.genotypes[i]) genes.push_back(std::strtod(format_number(g, 9).c_str(), nullptr));
     agents.push_back({{"robot", a.robot}, {"index", a.index}, {"matings", a.matings},
                       {"reproductive_matings", a.reproductive_matings}, {"batteries", a.batteries},
                       {"steps_lived", a.steps_lived}, {"survived", a.survived}, {"genotype", std::move(genes)}});
   }
   return j.dump(1) + "\n";
-}
-
-// A population file read back (population_json's format): its run, selection and generation, and each agent's
-// genotype and matings. Throws ConfigError naming the file when it is not such a file or a genotype does not
-// have `genes` genes.
-struct PopulationFile {
-  std::string selection;
-  int run = 0;
-  int generation = 0;
-  std::vector<embevo::Genotype> genotypes;
-  std::vector<int> matings;  // per agent, in the order of genotypes
-};
-
-inline PopulationFile read_population_file(const std::filesystem::path& file, int genes) {
-  PopulationFile p;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(read_file(file));
-    p.selection = j.at("selection").get<std::string>();
-    p.run = j.at("run").get<int>();
-    p.generation = j.at("generation").get<int>();
-    for (const auto& a : j.at("agents")) {
-      p.genotypes.push_back(a.at("genotype").get<embevo::Genotype>());
-      p.matings.push_back(a.at("matings").get<int>());
-      if (static_cast<int>(p.genotypes.back().size()) != genes) {
-        throw ConfigError(file.string() + ": a genotype has " + std::to_string(p.genotypes.back().size()) +
-                          " genes, the configuration's layout " + std::to_string(genes));
-      }
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(file.string() + ": not a population file (" + std::string(e.what()) + ")");
-  }
-  return p;
 }
 
 inline std::string population_file_name(const RunResult& result, int generation) {
@@ -107,7 +78,9 @@ inline std::string population_file_name(const RunResult& result, int generation)
 inline void write_populations(const std::filesystem::path& out, const RunResult& result,
                               const embevo::GenotypeLayout& layout) {
   const auto dir = out / "populations";
-  std::filesystem::create_directories(dir);
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw OutputError(printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
   for (const auto& p : result.populations) {
     write_file_atomically(dir / population_file_name(result, p.generation), population_json(p, result, layout));
   }

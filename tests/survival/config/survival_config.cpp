@@ -1,21 +1,19 @@
-// SurvivalConfig (examples/survival/config/survival_config.hpp): the paper preset, its one JSON description
-// (describe() over ConfigBinder, config_binder.hpp) and the config file / command line front end
-// (experiment/command_line.hpp): every default against the paper, write-then-read round trips, partial files,
-// and the one-line error for every kind of bad input.
+// SurvivalConfig (examples/survival/config/survival_config.hpp): the paper preset and its one JSON description
+// (describe() over ConfigBinder, config_binder.hpp): every default against the paper, write-then-read round
+// trips, partial files, the derived shaping segments, and the one-line error for every kind of bad value. The
+// file front end is tested in config_file.cpp, the rules between keys in validation.cpp.
 #include "survival/config/survival_config.hpp"
 
 #include "survival/config/config_binder.hpp"
-#include "survival/experiment/command_line.hpp"
-#include "survival/output/atomic_file.hpp"
+#include "survival/config/validation.hpp"
 #include "survival/task/survival_agent.hpp"
+#include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/genotype.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <catch2/catch.hpp>
-
-#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -57,36 +55,6 @@ std::string read_error(const json& j) {
 }
 
 bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == std::string::npos; }
-
-// A scratch folder of its own (tests may run in parallel), removed at the end.
-struct ScratchDir {
-  std::filesystem::path path;
-  explicit ScratchDir(const std::string& name)
-      : path(std::filesystem::temp_directory_path() /
-             ("embevo-test-config-" + name + "-" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path, ignored);
-  }
-  [[nodiscard]] std::string file(const std::string& name, const std::string& content) const {
-    const auto p = path / name;
-    write_file_atomically(p, content);
-    return p.string();
-  }
-};
-
-std::string merge_error(const std::string& file) {
-  SurvivalConfig c;
-  try {
-    merge_config_file(c, file);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 
@@ -388,9 +356,10 @@ TEST_CASE("SurvivalConfig: every bad value is one line naming the key", "[surviv
     CHECK_THAT(message, Catch::Contains(expected));
   };
   SECTION("unknown keys, with the full path") {
-    check(R"({"vision": {"fov": 70}})", "\"vision.fov\"", "unknown key");
-    check(R"({"robotz": 4})", "\"robotz\"", "unknown key");
-    check(R"({"evolution": {"agents": 4}})", "\"evolution.agents\"", "agents_per_robot");  // lists the known keys
+    check(R"({"vision": {"fov": 70}})", "vision.fov: unknown key", "expected one of the keys in vision (angle_noise_sd_deg");
+    check(R"({"robts": 4})", "robts: unknown key", "(did you mean \"robots\"?");
+    check(R"({"vision": {"edge_rang": 4}})", "vision.edge_rang", "did you mean \"vision.edge_range\"?");
+    check(R"({"evolution": {"agents": 4}})", "evolution.agents: unknown key", "agents_per_robot");  // the known keys
   }
   SECTION("wrong types") {
     check(R"({"robots": "four"})", "robots", "expected an integer");
@@ -399,7 +368,9 @@ TEST_CASE("SurvivalConfig: every bad value is one line naming the key", "[surviv
     check(R"({"vision": {"battery_range": "far"}})", "vision.battery_range", "a number");
     check(R"({"evolution": 3})", "evolution", "an object");
     check(R"({"task": {"mating_action_0": [0]}})", "task.mating_action_0", "an array of 2 numbers");
-    check(R"({"run": {"seed": -1}})", "run.seed", "non-negative integer");
+    check(R"({"run": {"seed": -1}})", "run.seed", "an integer in [0, 18446744073709551615], got -1");
+    check(R"({"run": {"seed": 1.5}})", "run.seed", "an integer in [0, 18446744073709551615], got 1.5");
+    check(R"({"task": {"mating_action_0": [0, "fast"]}})", "task.mating_action_0[1]", "got the string \"fast\"");
     check(R"({"learning": {"traces": "dutch"}})", "learning.traces", "\"replacing_with_clearing\"");
     check(R"({"evolution": {"selection": "central"}})", "evolution.selection", "\"centralized\"");
   }
@@ -409,8 +380,57 @@ TEST_CASE("SurvivalConfig: every bad value is one line naming the key", "[surviv
     check(R"({"robots": 0})", "robots", "[1, 16]");
     check(R"({"arena": {"batteries": 33}})", "arena.batteries", "[0, 32]");
     check(R"({"vision": {"field_of_view_half_angle_deg": 200}})", "vision.field_of_view_half_angle_deg", "180");
-    check(R"({"task": {"foraging_action_1": [0, 2500]}})", "task.foraging_action_1", "2000");
+    check(R"({"task": {"foraging_action_1": [0, 2500]}})", "task.foraging_action_1[1]", "2000");
+    check(R"({"evolution": {"max_energy": 0}})", "evolution.max_energy", "(0, 1000000], got 0");
+    check(R"({"arena": {"step_seconds": 1000}})", "arena.step_seconds", "[0.001, 10], got 1000");
+    check(R"({"task": {"battery_reward": 1e300}})", "task.battery_reward", "[-1000, 1000], got 1e+300");
+    check(R"({"evolution": {"mutation_stddev": 1e300}})", "evolution.mutation_stddev", "[0, 10], got 1e+300");
+    check(R"({"robot": {"wheel_base": 10}})", "robot.wheel_base", "(0, 2], got 10");
+    check(R"({"genotype": {"alpha_range": [0.5, 0.25]}})", "genotype.alpha_range", "lo <= hi");
   }
+  SECTION("a rejected value is described, never dumped") {
+    const std::string long_text(5000, 'x');
+    const std::string m = read_error(json{{"learning", {{"traces", long_text}}}});
+    CHECK(m.size() < 300);
+    CHECK_THAT(m, Catch::Contains("got the string \"xxxxx") && Catch::Contains("..."));
+    json deep = json::array();
+    for (int i = 0; i < 500; ++i) deep = json::array({deep});
+    const std::string n = read_error(json{{"robot", {{"camera", deep}}}});
+    CHECK_THAT(n, Catch::Contains("robot.camera: expected an array of 2 numbers") &&
+                      Catch::EndsWith("got an array of 1 element"));
+    CHECK_THAT(read_error(json{{"arena", json::object({{"width", json::object()}})}}),
+               Catch::EndsWith("got an empty object"));
+  }
+}
+
+TEST_CASE("SurvivalConfig: the shaping segments follow learning.angle_centres and distance_centres (Section 3.3)",
+          "[survival_config]") {
+  // v1 has one value per RBF centre of the foraging grid plus one per not-visible state; v2 one grid per selector
+  // (face, tail LED) plus the same three: 4 x 3 + 3 = 15 and 2 x 12 + 3 = 27 in the paper.
+  const SurvivalConfig paper = read(json::object());
+  CHECK(paper.genotype.num_foraging_shaping == 15);
+  CHECK(paper.genotype.num_mating_shaping == 27);
+  const SurvivalConfig c = read(json::parse(R"({"learning": {"angle_centres": 5, "distance_centres": 2}})"));
+  CHECK(c.genotype.num_foraging_shaping == 5 * 2 + 3);
+  CHECK(c.genotype.num_mating_shaping == 2 * 5 * 2 + 3);
+  CHECK_NOTHROW(validate(c));
+  // The world accepts the genotype of that layout (it checks each segment against its potential) and runs.
+  const auto layout = embevo::paper_genotype_layout(c.genotype);
+  CHECK(layout.size() == 5 + 13 + 23 + 4);
+  SurvivalWorld world(c, layout, 7);
+  CHECK(world.foraging_potential().num_parameters() == 13);
+  CHECK(world.mating_potential().num_parameters() == 23);
+  // Every grid in range works, the extremes included.
+  for (const auto& [a, d] : {std::pair{1, 1}, std::pair{32, 32}, std::pair{1, 32}, std::pair{7, 3}}) {
+    const SurvivalConfig g = read(json{{"learning", {{"angle_centres", a}, {"distance_centres", d}}}});
+    INFO(a << " x " << d);
+    CHECK_NOTHROW(SurvivalWorld(g, embevo::paper_genotype_layout(g.genotype), 1));
+  }
+}
+
+TEST_CASE("SurvivalConfig: the paper's configuration and the presets pass every check", "[survival_config]") {
+  CHECK_NOTHROW(validate(SurvivalConfig{}));
+  CHECK_NOTHROW(validate(small_arena(SurvivalConfig{})));
 }
 
 TEST_CASE("SurvivalConfig: a greedy threshold of 0 is rejected when read, with its key",
@@ -421,90 +441,3 @@ TEST_CASE("SurvivalConfig: a greedy threshold of 0 is rejected when read, with i
   CHECK_THAT(message, Catch::Contains("learning.greedy_threshold"));
 }
 
-TEST_CASE("merge_config_file: file errors are one line naming the file and the key", "[survival_config]") {
-  const ScratchDir dir("merge");
-  SECTION("a good file is applied over the given config") {
-    SurvivalConfig c;
-    c.arena.width = 3.0;
-    merge_config_file(c, dir.file("good.json", R"({"robots": 2, "evolution": {"generations": 9}})"));
-    CHECK(c.robots == 2);
-    CHECK(c.evolution.generations == 9);
-    CHECK(c.arena.width == 3.0);
-  }
-  SECTION("unknown key") {
-    const std::string f = dir.file("unknown.json", R"({"vision": {"fov": 70}})");
-    const std::string m = merge_error(f);
-    CHECK(one_line(m));
-    CHECK_THAT(m, Catch::StartsWith(f));
-    CHECK_THAT(m, Catch::Contains("\"vision.fov\""));
-  }
-  SECTION("wrong type and out of range") {
-    const std::string f = dir.file("type.json", R"({"run": {"threads": "many"}})");
-    CHECK_THAT(merge_error(f), Catch::StartsWith(f) && Catch::Contains("run.threads"));
-    const std::string g = dir.file("range.json", R"({"evolution": {"elite_fraction": -0.1}})");
-    CHECK_THAT(merge_error(g), Catch::StartsWith(g) && Catch::Contains("evolution.elite_fraction"));
-    CHECK(one_line(merge_error(g)));
-  }
-  SECTION("malformed JSON, over several lines") {
-    const std::string f = dir.file("malformed.json", "{\n  \"robots\": 4,\n  \"vision\": {\n}\n");
-    const std::string m = merge_error(f);
-    INFO(m);
-    CHECK(one_line(m));
-    CHECK_THAT(m, Catch::StartsWith(f) && Catch::Contains("malformed JSON"));
-  }
-  SECTION("not an object") {
-    const std::string f = dir.file("array.json", "[1, 2]");
-    CHECK_THAT(merge_error(f), Catch::StartsWith(f) && Catch::Contains("object"));
-  }
-  SECTION("missing file") {
-    const std::string f = (dir.path / "no_such_config.json").string();
-    const std::string m = merge_error(f);
-    CHECK(one_line(m));
-    CHECK_THAT(m, Catch::Contains(f));
-  }
-}
-
-TEST_CASE("parse_command_line: the file first, then the flags", "[survival_config]") {
-  const ScratchDir dir("cli");
-  const std::string file =
-      dir.file("c.json", R"({"evolution": {"generations": 100, "agents_per_robot": 9}, "robots": 3})");
-  const auto parse = [&](std::vector<std::string> args, SurvivalConfig& c) {
-    args.insert(args.begin(), "survival");
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    return parse_command_line(static_cast<int>(argv.size()), argv.data(), c, "usage\n",
-                              [](const std::string&, auto&&) { return false; });
-  };
-  SECTION("flags override the file whatever their order") {
-    SurvivalConfig c;
-    const auto o = parse({"--generations", "7", "--config", file, "--seed", "9", "--runs", "3", "--threads", "2",
-                          "--save-every", "0", "--selection", "both", "--out", "dir", "--quiet"},
-                         c);
-    CHECK(c.evolution.generations == 7);           // the flag, not the file's 100
-    CHECK(c.evolution.num_virtual_agents == 9);    // the file
-    CHECK(c.robots == 3);                          // the file
-    CHECK(c.run.seed == 9);
-    CHECK(c.run.runs == 3);
-    CHECK(c.run.threads == 2);
-    CHECK(c.run.save_every == 0);
-    CHECK(o.selections == std::vector<std::string>{"embodied", "centralized"});
-    CHECK(o.out == "dir");
-    CHECK(o.quiet);
-    CHECK(o.config_file == file);
-  }
-  SECTION("--agents") {
-    SurvivalConfig c;
-    (void)parse({"--agents", "3"}, c);
-    CHECK(c.evolution.num_virtual_agents == 3);
-  }
-  SECTION("errors name the flag") {
-    SurvivalConfig c;
-    CHECK_THROWS_WITH(parse({"--generations", "0"}, c), Catch::Contains("--generations"));
-    CHECK_THROWS_WITH(parse({"--runs", "two"}, c), Catch::Contains("--runs"));
-    CHECK_THROWS_WITH(parse({"--seed", "-3"}, c), Catch::Contains("--seed"));
-    CHECK_THROWS_WITH(parse({"--selection", "random"}, c), Catch::Contains("--selection"));
-    CHECK_THROWS_WITH(parse({"--frobnicate"}, c), Catch::Contains("--frobnicate"));
-    CHECK_THROWS_WITH(parse({"--out"}, c), Catch::Contains("--out"));
-    CHECK_THROWS_AS(parse({"--config", (dir.path / "missing.json").string()}, c), ConfigError);
-  }
-}

@@ -1,11 +1,13 @@
-// The files a survival run writes (examples/survival/experiment/outputs.hpp, output/atomic_file.hpp; formats in
-// docs/OUTPUTS.md): generations.csv, populations/*.json, config.json, and the whole-or-nothing file writer.
+// The files a survival run writes (examples/survival/experiment/outputs.hpp; formats in docs/OUTPUTS.md):
+// generations.csv, populations/*.json (and reading them back), config.json. The file writer itself is tested in
+// tests/survival/output/atomic_file.cpp.
 #include "survival/experiment/outputs.hpp"
 
 #include "survival/config/config_binder.hpp"
+#include "survival/config/config_file.hpp"
 #include "survival/config/survival_config.hpp"
-#include "survival/experiment/command_line.hpp"
 #include "survival/experiment/evolution_run.hpp"
+#include "survival/input/read_file.hpp"
 #include "survival/output/atomic_file.hpp"
 
 #include <embevo/evolution/genotype.hpp>
@@ -233,7 +235,7 @@ TEST_CASE("write_populations: one file per saved generation under populations/",
   CHECK(names_in(dir.path / "populations") ==
         std::vector<std::string>{"embodied_run000_gen0001.json", "embodied_run000_gen0002.json"});
   for (const auto& p : r.populations) {
-    const std::string text = read_file(dir.path / "populations" / population_file_name(r, p.generation));
+    const std::string text = read_input_file(dir.path / "populations" / population_file_name(r, p.generation));
     CHECK(text == population_json(p, r, layout));
   }
 }
@@ -255,36 +257,4 @@ TEST_CASE("config.json: the resolved configuration, readable as a --config file"
   merge_config_file(back, (dir.path / "config.json").string());
   CHECK(config_json(back) == text);
   CHECK(back.vision.angle_noise_sd == c.vision.angle_noise_sd);
-}
-
-TEST_CASE("write_file_atomically: whole files, no leftovers, clear errors", "[outputs]") {
-  const ScratchDir dir("atomic");
-  const auto file = dir.path / "out.txt";
-  write_file_atomically(file, std::string(100000, 'x'));
-  CHECK(read_file(file).size() == 100000);
-  write_file_atomically(file, "short\n");
-  CHECK(read_file(file) == "short\n");  // replaced whole, no tail of the longer content
-  CHECK(names_in(dir.path) == std::vector<std::string>{"out.txt"});  // no out.txt.partial
-  write_file_atomically(file, "");
-  CHECK(read_file(file).empty());
-
-  SECTION("an unwritable path throws with the path in the message and leaves nothing") {
-    // A path below a regular file cannot be created, not even by root.
-    const auto blocked = file / "sub.txt";
-    try {
-      write_file_atomically(blocked, "content");
-      FAIL("no exception");
-    } catch (const OutputError& e) {
-      CHECK_THAT(std::string(e.what()), Catch::Contains(blocked.string()));
-    }
-    CHECK(read_file(file).empty());
-    CHECK(names_in(dir.path) == std::vector<std::string>{"out.txt"});
-  }
-  SECTION("a missing folder throws too") {
-    CHECK_THROWS_AS(write_file_atomically(dir.path / "no_such_folder" / "f.txt", "x"), OutputError);
-  }
-  SECTION("reading a missing file names it") {
-    const auto missing = dir.path / "missing.txt";
-    CHECK_THROWS_WITH(read_file(missing), Catch::Contains(missing.string()));
-  }
 }

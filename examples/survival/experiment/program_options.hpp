@@ -1,0 +1,142 @@
+// The command line of each survival program, declared in one place so that the programs, their tests (which
+// parse bad command lines in-process) and docs/CONFIG.md (generated from these definitions) agree.
+#pragma once
+
+#include "survival/bounds/controllers.hpp"
+#include "survival/experiment/command_line.hpp"
+#include "survival/input/text.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace survival {
+
+// Every program's own options, with their defaults (a program uses its own part).
+struct ProgramOptions {
+  // survival
+  std::string selection;  // empty: the config's evolution.selection
+  // transfer
+  int phase1 = 100;
+  int phase2 = 100;
+  int trials = 100;  // also learning_curves (default 100)
+  // analyze
+  std::string folder;
+  // scene
+  int steps = 20000;
+  std::string file = "scene.json";
+  bool replace_file = false;  // --force
+  // bounds
+  int lifetimes = 400;
+  std::string controllers;  // empty: all
+  // learning_curves
+  std::string population;
+  int bin = 100;
+};
+
+// The six programs, in the order docs/CONFIG.md lists them.
+inline const std::vector<std::string>& program_names() {
+  static const std::vector<std::string> names = {"survival", "transfer", "analyze", "scene", "bounds", "learning_curves"};
+  return names;
+}
+
+inline std::string program_description(const std::string& program) {
+  if (program == "survival") {
+    return "survival: embodied evolution of the learning ability on the Cyber Rodent survival task (Sections 2-4), "
+           "with the paper's embodied selection or the centralized baseline (Section 3.6). Writes config.json, "
+           "generations.csv, populations/ and summary.json into --out.";
+  }
+  if (program == "transfer") {
+    return "transfer: Section 5 in simulation: evolves 4 robots (--phase1 generations), moves two subpopulations "
+           "into the small arena (--phase2 generations), then tests the best individuals with and without their "
+           "shaping rewards. Writes config.json, transfer.csv and transfer_summary.json into --out.";
+  }
+  if (program == "analyze") {
+    return "analyze: the data behind Figures 5-7 from a survival run's folder (its config.json and populations/), "
+           "written to FOLDER/analysis/.";
+  }
+  if (program == "scene") {
+    return "scene: runs the survival world for --steps steps under evolving agents and writes one snapshot of the "
+           "arena as JSON (--file) for scripts/plot_scene.py.";
+  }
+  if (program == "bounds") {
+    return "bounds: captures and matings per lifetime under hand-written controllers, for the --config reading. "
+           "Writes bounds.csv and bounds_summary.json into --out.";
+  }
+  if (program == "learning_curves") {
+    return "learning_curves: the within-lifetime learning of a saved population's genotypes (captures and matings "
+           "per bin of steps). Writes learning_curve.csv into --out.";
+  }
+  throw std::logic_error("no program " + program);
+}
+
+// Declares `program`'s options on `cli`, bound to `o`.
+inline void define_program(const std::string& program, CommandLine& cli, ProgramOptions& o) {
+  if (program == "survival") {
+    cli.add_choice("--selection", o.selection, {"embodied", "centralized", "both"}, "S",
+                   "selection scheme(s) to run (default: the config's evolution.selection, embodied)");
+    cli.add_config();
+    cli.add_model_flags({"--generations", "--runs", "--threads", "--seed", "--agents", "--save-every"});
+    cli.add_out();
+    cli.add_quiet("no progress line");
+  } else if (program == "transfer") {
+    cli.add_config();
+    cli.add_integer("--phase1", o.phase1, 1, 1000000, "N", "generations with 4 robots in the large arena");
+    cli.add_integer("--phase2", o.phase2, 1, 1000000, "N",
+                    "further generations of 2 subpopulations in the small arena");
+    cli.add_integer("--trials", o.trials, 1, 1000000, "N", "test lifetimes per condition");
+    cli.add_model_flags({"--runs", "--threads", "--seed", "--agents"});
+    cli.add_out();
+    cli.add_quiet();
+  } else if (program == "analyze") {
+    cli.add_positional("FOLDER", o.folder, "the --out folder of a survival run", "a folder name");
+  } else if (program == "scene") {
+    cli.add_config();
+    cli.add_integer("--steps", o.steps, 0, 100000000, "N", "world steps before the snapshot");
+    cli.add_model_flags({"--seed", "--agents"});
+    cli.add_text("--file", o.file, "FILE", "the snapshot's file (default scene.json; refused if it exists)",
+                 "a file name");
+    cli.app().add_flag("--force", o.replace_file, "replace the --file if it exists");
+  } else if (program == "bounds") {
+    cli.add_config("JSON config applied over the paper's settings: the model reading to bound (docs/CONFIG.md)");
+    cli.add_integer("--lifetimes", o.lifetimes, 1, 10000000, "N", "lifetimes per controller, each from a fresh arena");
+    std::string known;
+    for (const auto& c : bounds::kControllers) known += (known.empty() ? "" : ", ") + std::string(c.name);
+    cli.add_text("--controllers", o.controllers, "LIST", "comma-separated controllers (default: all): " + known,
+                 "a comma-separated list of controllers");
+    cli.app().get_option("--controllers")->check(CLI::Validator(
+        [known](std::string& value) -> std::string {
+          std::size_t start = 0;
+          while (start <= value.size()) {
+            const std::size_t end = std::min(value.find(',', start), value.size());
+            const std::string name = value.substr(start, end - start);
+            bool found = false;
+            for (const auto& c : bounds::kControllers) found = found || name == c.name;
+            if (!found) {
+              return "expected a comma-separated list of " + known + ", got \"" + printable(name, 40) + "\" in it";
+            }
+            start = end + 1;
+          }
+          return "";
+        },
+        "", ""));
+    cli.add_model_flags({"--threads", "--seed"});
+    cli.add_out();
+    cli.add_quiet("do not print the table");
+  } else if (program == "learning_curves") {
+    cli.add_text("--population", o.population, "FILE", "a saved population (a survival run's populations/*.json)",
+                 "a file name");
+    cli.app().get_option("--population")->required();
+    cli.add_config("JSON config applied over the paper's settings: the reading to test under (docs/CONFIG.md)");
+    cli.add_integer("--trials", o.trials, 1, 1000000, "N", "test lifetimes; trial k uses agent k mod N_va of every robot");
+    cli.add_integer("--bin", o.bin, 1, 10000000, "N", "steps per bin of the curve");
+    cli.add_model_flags({"--threads", "--seed", "--agents"});
+    cli.add_out();
+    cli.add_quiet("do not print the curve");
+  } else {
+    throw std::logic_error("no program " + program);
+  }
+}
+
+}  // namespace survival

@@ -1,0 +1,217 @@
+// A program's output folder (--out), so that no two jobs' results are ever mixed: a folder that already holds
+// files is refused, unless the user asks for it to be emptied first (--force; the scale-out work adds --resume
+// and --merge as further ExistingOutput choices). While a program writes, it holds an exclusive lock on the
+// folder (flock on the folder itself, released when the program ends, even by kill -9), so a second job started
+// on the same folder is refused instead of interleaving its files; readers such as analyze take a shared lock.
+// --force empties only a folder whose every entry is one an embevo program or script writes, so a mistyped
+// --out (a home folder, a source tree) is never wiped. Nothing is created until open() is called, after all
+// input has been checked.
+#pragma once
+
+#include "survival/input/read_file.hpp"
+#include "survival/input/text.hpp"
+#include "survival/output/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace survival {
+
+// What to do with an output folder that already holds files.
+enum class ExistingOutput {
+  refuse,   // the default: one line naming the folder and what it holds
+  replace,  // --force: empty it first (only when it holds nothing but embevo outputs)
+};
+
+namespace detail {
+
+inline bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Whether `entry` (inside an output folder, `depth` 0 at its top) is a file an embevo program or script writes.
+inline bool is_known_output(const std::filesystem::directory_entry& entry, int depth, const std::string& parent) {
+  static const std::vector<std::string> files = {
+      "config.json",  "generations.csv",   "summary.json",       "transfer.csv", "transfer_summary.json",
+      "bounds.csv",   "bounds_summary.json", "learning_curve.csv", "scene.json"};
+  const std::string name = entry.path().filename().string();
+  std::error_code error;
+  const bool folder = entry.is_directory(error) && !entry.is_symlink(error);
+  if (is_temporary_name(name) && !folder) return true;
+  if (depth == 0) {
+    if (folder) return name == "populations" || name == "analysis" || name == "figures";
+    return std::find(files.begin(), files.end(), name) != files.end();
+  }
+  if (folder) return false;
+  if (parent == "populations") return ends_with(name, ".json");
+  if (parent == "analysis") return ends_with(name, ".csv");
+  return ends_with(name, ".png") || ends_with(name, ".pdf") || ends_with(name, ".svg");  // figures
+}
+
+// The first entry of `folder` (recursively, one level) that no embevo program writes; "" when all are known.
+inline std::string first_foreign_entry(const std::filesystem::path& folder) {
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+    if (!is_known_output(entry, 0, "")) return entry.path().filename().string();
+    std::error_code e;
+    if (entry.is_directory(e)) {
+      const std::string sub = entry.path().filename().string();
+      for (const auto& inner : std::filesystem::directory_iterator(entry.path(), e)) {
+        if (!is_known_output(inner, 1, sub)) return sub + "/" + inner.path().filename().string();
+      }
+    }
+  }
+  return error ? std::string("(unreadable)") : std::string();
+}
+
+// A few of the entries of a non-empty folder, for the message.
+inline std::string some_entries(const std::filesystem::path& folder) {
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  std::string shown;
+  for (std::size_t i = 0; i < names.size() && i < 3; ++i) shown += (i ? ", " : "") + printable(names[i], 40);
+  if (names.size() > 3) shown += ", ... (" + std::to_string(names.size()) + " entries)";
+  return shown;
+}
+
+inline bool folder_is_empty(const std::filesystem::path& folder) {
+  std::error_code error;
+  return std::filesystem::directory_iterator(folder, error) == std::filesystem::directory_iterator();
+}
+
+}  // namespace detail
+
+// Checks, creating nothing, that `path` can be the output folder under `policy`. Throws InputError naming the
+// folder (and `flag`, the option that gave it) when it cannot.
+inline void check_output_folder(const std::filesystem::path& path, ExistingOutput policy,
+                                const std::string& flag = "--out") {
+  const std::string shown = printable(path.string(), 300);
+  if (path.empty()) throw InputError(flag + ": expected a folder name, got an empty string");
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (status.type() == std::filesystem::file_type::not_found) return;
+  if (error) throw InputError(shown + ": cannot inspect the output folder (" + error.message() + ")");
+  if (status.type() != std::filesystem::file_type::directory) {
+    throw InputError(shown + ": exists and is not a folder (" + flag + " expects a folder)");
+  }
+  if (detail::folder_is_empty(path)) return;
+  if (policy == ExistingOutput::refuse) {
+    throw InputError(shown + ": the output folder is not empty (it holds " + detail::some_entries(path) +
+                     "); choose another " + flag + ", or add --force to empty it first");
+  }
+  const std::string foreign = detail::first_foreign_entry(path);
+  if (!foreign.empty()) {
+    throw InputError(shown + ": --force empties only a folder of embevo outputs, and this one holds \"" +
+                     printable(foreign, 60) + "\"; remove it or choose another " + flag);
+  }
+}
+
+// The output folder of one job, created (or emptied) and locked for it.
+class OutputFolder {
+ public:
+  // Creates `path` (with its parents), or with ExistingOutput::replace empties it, and locks it. Throws InputError
+  // when the folder cannot be used as asked (check_output_folder's reasons, or another program holds it) and
+  // OutputError when it cannot be created.
+  static OutputFolder open(const std::filesystem::path& path, ExistingOutput policy, const std::string& flag = "--out") {
+    check_output_folder(path, policy, flag);
+    const std::string shown = printable(path.string(), 300);
+    std::error_code error;
+    const bool created = std::filesystem::create_directories(path, error);
+    if (error) throw OutputError(shown + ": cannot create the output folder (" + error.message() + ")");
+    if (created) detail::sync_folder(path.parent_path());
+    OutputFolder folder(path, ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+    if (folder.fd_ < 0) throw OutputError(shown + ": cannot open the output folder (" + detail::errno_text(errno) + ")");
+    if (::flock(folder.fd_, LOCK_EX | LOCK_NB) != 0) {
+      throw InputError(shown + ": another program is writing into this output folder");
+    }
+    // Under the lock: the folder may have changed since the check.
+    check_output_folder(path, policy, flag);
+    if (policy == ExistingOutput::replace && !detail::folder_is_empty(path)) {
+      for (const auto& entry : std::filesystem::directory_iterator(path)) {
+        std::filesystem::remove_all(entry.path(), error);
+        if (error) {
+          throw OutputError(printable(entry.path().string(), 300) + ": cannot remove it to empty the output folder (" +
+                            error.message() + ")");
+        }
+      }
+      detail::sync_folder(path);
+    }
+    return folder;
+  }
+
+  OutputFolder(OutputFolder&& other) noexcept : path_(std::move(other.path_)), fd_(std::exchange(other.fd_, -1)) {}
+  OutputFolder& operator=(OutputFolder&& other) noexcept {
+    if (this != &other) {
+      release();
+      path_ = std::move(other.path_);
+      fd_ = std::exchange(other.fd_, -1);
+    }
+    return *this;
+  }
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  ~OutputFolder() { release(); }
+
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
+  [[nodiscard]] std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+  // The subfolder `name`, created if needed (its creation flushed to the disk).
+  [[nodiscard]] std::filesystem::path subfolder(const std::string& name) const {
+    const auto sub = path_ / name;
+    std::error_code error;
+    if (std::filesystem::create_directory(sub, error)) detail::sync_folder(path_);
+    if (error) throw OutputError(printable(sub.string(), 300) + ": cannot create the folder (" + error.message() + ")");
+    return sub;
+  }
+
+ private:
+  OutputFolder(std::filesystem::path path, int fd) : path_(std::move(path)), fd_(fd) {}
+  void release() noexcept {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+    fd_ = -1;
+  }
+
+  std::filesystem::path path_;
+  int fd_ = -1;
+};
+
+// A shared lock on a folder a program reads (analyze on a run's folder): refused while a job writes into it.
+class FolderReadLock {
+ public:
+  // Throws InputError naming the folder when it is missing, not a folder, or locked by a writer.
+  explicit FolderReadLock(const std::filesystem::path& path) {
+    const std::string shown = printable(path.string(), 300);
+    if (path.empty()) throw InputError("expected a folder name, got an empty string");
+    std::error_code error;
+    if (!std::filesystem::is_directory(path, error)) {
+      throw InputError(shown + (std::filesystem::exists(path, error) ? ": is not a folder" : ": no such folder"));
+    }
+    fd_ = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0) throw InputError(shown + ": cannot open the folder (" + detail::errno_text(errno) + ")");
+    if (::flock(fd_, LOCK_SH | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(shown + ": a program is still writing into this folder");
+    }
+  }
+  FolderReadLock(const FolderReadLock&) = delete;
+  FolderReadLock& operator=(const FolderReadLock&) = delete;
+  ~FolderReadLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace survival
