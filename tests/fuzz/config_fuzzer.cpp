@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string problem = outcome.unexpected;
   if (problem.empty()) {
     problem = outcome.accepted ? embevo_test::check_accepted(outcome.config, true)
-                               : embevo_test::check_rejection(outcome.message, label);
+                               : embevo_test::check_rejection(outcome.message, label, {}, outcome.detail);
   }
   if (!problem.empty()) {
     std::fprintf(stderr, "config oracle violated: %s\nmessage: %s\n", problem.c_str(), outcome.message.c_str());

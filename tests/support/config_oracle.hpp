@@ -26,6 +26,7 @@ namespace embevo_test {
 struct ConfigOutcome {
   bool accepted = false;
   std::string message;  // the rejection's message
+  std::string detail;   // its part after the file and the key (the key is the input's own text)
   survival::SurvivalConfig config;
   std::string unexpected;  // an exception of a type the reader must never throw
 };
@@ -41,18 +42,39 @@ inline ConfigOutcome read_config_text(const std::string& text, const std::string
       throw e.in_file(label);
     }
     o.accepted = true;
+  } catch (const survival::ConfigError& e) {
+    o.message = e.what();
+    o.detail = e.detail();
   } catch (const survival::InputError& e) {
     o.message = e.what();
+    o.detail = e.what();
   } catch (const std::exception& e) {
     o.unexpected = std::string("unexpected exception: ") + e.what();
   }
   return o;
 }
 
+// `text` without its quoted parts ("...", with \" inside): what the reader wrote itself, not what it quotes.
+inline std::string unquoted(const std::string& text) {
+  std::string out;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (quoted && text[i] == '\\') {
+      ++i;
+    } else if (text[i] == '"') {
+      quoted = !quoted;
+    } else if (!quoted) {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
 // "" when `message` is a proper rejection of the file `label`, blaming `key` (any of `keys`, when not empty);
-// otherwise what is wrong with it.
+// otherwise what is wrong with it. `detail`: the message's own words (after the file and the key), which must
+// name no C++ thing; "" to check the whole message.
 inline std::string check_rejection(const std::string& message, const std::string& label,
-                                   const std::vector<std::string>& keys = {}) {
+                                   const std::vector<std::string>& keys = {}, const std::string& detail = "") {
   if (message.empty()) return "empty message";
   if (message.find('\n') != std::string::npos || message.find('\r') != std::string::npos) return "more than one line";
   if (message.size() > 1200) return "a message of " + std::to_string(message.size()) + " characters";
@@ -60,9 +82,11 @@ inline std::string check_rejection(const std::string& message, const std::string
   const std::string head = survival::printable(label, 300) + ": ";
   if (message.rfind(head, 0) != 0) return "does not start with the file's name";
   if (message.find("expected") == std::string::npos) return "does not say what was expected";
-  for (const char* cpp : {"::", "Config.", "Config::", "GenotypeLayout", "stod", "basic_", "std::", "invalid_argument",
-                          "json.exception", "[json", "out_of_range", "what()", "RbfPotential", "TileCoder"}) {
-    if (message.find(cpp) != std::string::npos) return std::string("names a C++ thing: ") + cpp;
+  const std::string own = unquoted(detail.empty() ? message : detail);
+  for (const char* cpp : {"Config.", "Config::", "GenotypeLayout", "stod", "basic_", "std::", "invalid_argument",
+                          "json.exception", "[json", "out_of_range", "what()", "RbfPotential", "TileCoder", "embevo::",
+                          "survival::", "Segment", "BatteryField", "random_free_pose"}) {
+    if (own.find(cpp) != std::string::npos) return std::string("names a C++ thing: ") + cpp;
   }
   if (!keys.empty()) {
     bool named = false;

@@ -233,7 +233,7 @@ class CommandLine {
       std::fputs(app_.help().c_str(), stdout);
       return false;
     } catch (const CLI::ParseError& e) {
-      throw InputError(printable(reworded(e), 400));
+      throw InputError(printable(reworded(e), 400, false));
     }
     return true;
   }

@@ -27,22 +27,31 @@ inline constexpr std::size_t kMaxJsonDepth = 32;
 
 namespace detail {
 
-// The reason of an nlohmann parse error without its prefix and without the echo of the input.
+// The reason of an nlohmann parse error without its prefix and without the echo of the input ("; last read:
+// '...'"). What nlohmann expected is kept only when it is one of its token names (the echo may hold anything,
+// "; expected" included).
 inline std::string parse_error_reason(const std::string& what) {
+  static const char* const token_names[] = {"true literal", "false literal", "null literal", "string literal",
+                                            "number literal", "'['", "'{'", "']'", "'}'", "':'", "','",
+                                            "end of input", "'[', '{', or a literal", "unknown token"};
   std::string reason = what;
   const std::size_t start = reason.find("syntax error");
   if (start != std::string::npos) reason = reason.substr(start);
+  std::string expected;
+  const std::size_t tail = reason.rfind("; expected ");
+  if (tail != std::string::npos) {
+    const std::string name = reason.substr(tail + 11);
+    for (const char* t : token_names) {
+      if (name == t) expected = "; expected " + name;
+    }
+  }
   const std::size_t echo = reason.find("; last read: '");
   if (echo != std::string::npos) {
-    std::string expected;
-    const std::size_t tail = reason.rfind("'; expected ");
-    if (tail != std::string::npos && tail > echo) {
-      expected = reason.substr(tail + 1);
-      if (expected.size() > 60) expected.clear();
-    }
     reason = reason.substr(0, echo) + expected;
+  } else if (tail != std::string::npos) {
+    reason = reason.substr(0, tail) + expected;
   }
-  return printable(reason, 160);
+  return printable(reason, 160, false);
 }
 
 // Builds the document and watches every value on the way (nlohmann's SAX interface).

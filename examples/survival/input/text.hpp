@@ -14,8 +14,8 @@
 namespace survival {
 
 // `text` as it may appear in a one-line message: control characters, invalid UTF-8 and (unless
-// `escape_backslash` is false: text already made printable) backslashes escaped (\n, \t, \xNN, \\), cut after
-// `max_chars` characters with "..." appended.
+// `escape_backslash` is false: text already made printable) backslashes and double quotes escaped (\n, \t,
+// \xNN, \\, \"), cut after `max_chars` characters with "..." appended.
 inline std::string printable(std::string_view text, std::size_t max_chars = 80, bool escape_backslash = true) {
   std::string out;
   std::size_t shown = 0;
@@ -38,8 +38,9 @@ inline std::string printable(std::string_view text, std::size_t max_chars = 80, 
     } else if (c == '\t') {
       out += "\\t";
       ++i;
-    } else if (c == '\\' && escape_backslash) {
-      out += "\\\\";
+    } else if ((c == '\\' || c == '"') && escape_backslash) {
+      out += '\\';
+      out += static_cast<char>(c);
       ++i;
     } else if (c < 0x20 || c == 0x7f) {
       hex(c);

@@ -440,7 +440,8 @@ void judge(const Case& c, const std::string& label, Tally& tally, bool run) {
   if (c.expect == Expect::accept) return fail("a valid config was rejected");
   // A value in its own range may break a rule between keys: then any key may be the one named.
   const std::string problem =
-      embevo_test::check_rejection(o.message, label, c.expect == Expect::reject ? c.keys : std::vector<std::string>{});
+      embevo_test::check_rejection(o.message, label, c.expect == Expect::reject ? c.keys : std::vector<std::string>{},
+                                   o.detail);
   if (!problem.empty()) fail(problem);
 }
 

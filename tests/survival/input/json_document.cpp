@@ -50,6 +50,10 @@ TEST_CASE("parse_json_document: syntax errors give the line and column, not the 
   CHECK_THAT(n, !Catch::Contains("SECRET") && Catch::Contains("invalid literal"));
   CHECK(n.size() < 200);
   CHECK_THAT(error_of("{\"a\": \"\xff\"}"), Catch::Contains("ill-formed UTF-8") && !Catch::Contains("\xff"));
+  // Not even an echo that imitates nlohmann's own "; expected" (the fuzzer found this one).
+  const std::string sly = error_of("{\"k\": \"a'; expected std::thing\xff\"}");
+  CHECK_THAT(sly, Catch::EndsWith("(syntax error while parsing value - invalid string: ill-formed UTF-8 byte)") &&
+                      !Catch::Contains("std::"));
   CHECK_THAT(error_of("{\"a\": \"x\ny\"}"), Catch::Contains("control character"));
   CHECK_THAT(error_of("{\"a\": 1} trailing"), Catch::Contains("expected end of input"));
   CHECK_THAT(error_of("{\"a\": 1,}"), Catch::StartsWith("a: expected valid JSON, got a syntax error"));

@@ -17,6 +17,7 @@ TEST_CASE("printable: one line of valid UTF-8, cut short", "[text]") {
   CHECK(printable("plain text") == "plain text");
   CHECK(printable("a\nb\tc\\d") == "a\\nb\\tc\\\\d");
   CHECK(printable("a\\b", 80, false) == "a\\b");
+  CHECK(printable("say \"hi\"") == "say \\\"hi\\\"");
   CHECK(printable(std::string("nul\0end", 7)) == "nul\\x00end");
   CHECK(printable("\x7f\x1b[31m") == "\\x7f\\x1b[31m");
   // Well-formed UTF-8 is kept; stray, overlong, surrogate and truncated sequences are escaped byte by byte.
