@@ -39,7 +39,8 @@ std::vector<Population> load_populations(const std::filesystem::path& dir, const
   std::vector<Population> all;
   std::error_code error;
   if (!std::filesystem::is_directory(dir, error)) {
-    throw survival::InputError(survival::printable(dir.string(), 300) + ": no populations folder (run survival first)");
+    throw survival::InputError(survival::printable(dir.string(), 300) +
+                               ": expected the populations folder of a survival run, but there is none");
   }
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
@@ -47,7 +48,10 @@ std::vector<Population> load_populations(const std::filesystem::path& dir, const
       files.push_back(entry.path());
     }
   }
-  if (error) throw survival::InputError(survival::printable(dir.string(), 300) + ": cannot list the folder (" + error.message() + ")");
+  if (error) {
+    throw survival::InputError(survival::printable(dir.string(), 300) + ": expected a readable folder, cannot list it (" +
+                               error.message() + ")");
+  }
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
     survival::PopulationFile file = survival::read_population_file(f, layout);

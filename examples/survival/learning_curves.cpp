@@ -53,8 +53,9 @@ int main(int argc, char** argv) {
     const survival::PopulationFile file = survival::read_population_file(population, layout);
     const int robots = config.robots;
     if (file.genotypes.size() % static_cast<std::size_t>(robots) != 0) {
-      throw survival::InputError(survival::printable(population, 300) + ": " + std::to_string(file.genotypes.size()) +
-                                 " genotypes do not split into robots = " + std::to_string(robots) + " subpopulations");
+      throw survival::InputError(survival::printable(population, 300) + ": expected a multiple of robots = " +
+                                 std::to_string(robots) + " genotypes (a subpopulation per robot), got " +
+                                 std::to_string(file.genotypes.size()));
     }
     const int per_robot = static_cast<int>(file.genotypes.size()) / robots;
     const int steps = config.evolution.num_time_sharings * config.evolution.time_sharing_steps;

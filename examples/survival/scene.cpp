@@ -33,15 +33,15 @@ int main(int argc, char** argv) {
       std::error_code error;
       const auto status = std::filesystem::symlink_status(file, error);
       if (status.type() == std::filesystem::file_type::directory) {
-        throw survival::InputError(survival::printable(file, 300) + ": is a folder (--file expects a file name)");
+        throw survival::InputError(survival::printable(file, 300) + ": is a folder, expected a file name for --file");
       }
       if (std::filesystem::exists(status) && !o.replace_file) {
-        throw survival::InputError(survival::printable(file, 300) + ": exists; add --force to replace it, or choose "
-                                   "another --file");
+        throw survival::InputError(survival::printable(file, 300) + ": expected a new --file, but it exists; add "
+                                   "--force to replace it, or choose another --file");
       }
       const auto parent = std::filesystem::path(file).parent_path();
       if (!parent.empty() && !std::filesystem::is_directory(parent, error)) {
-        throw survival::InputError(survival::printable(file, 300) + ": no such folder for the --file");
+        throw survival::InputError(survival::printable(file, 300) + ": expected a --file in an existing folder");
       }
     }
     const auto layout = embevo::paper_genotype_layout(config.genotype);

@@ -102,16 +102,16 @@ inline void check_output_folder(const std::filesystem::path& path, ExistingOutpu
   if (status.type() == std::filesystem::file_type::not_found) return;
   if (error) throw InputError(shown + ": cannot inspect the output folder (" + error.message() + ")");
   if (status.type() != std::filesystem::file_type::directory) {
-    throw InputError(shown + ": exists and is not a folder (" + flag + " expects a folder)");
+    throw InputError(shown + ": exists and is not a folder, expected a folder for " + flag);
   }
   if (detail::folder_is_empty(path)) return;
   if (policy == ExistingOutput::refuse) {
-    throw InputError(shown + ": the output folder is not empty (it holds " + detail::some_entries(path) +
-                     "); choose another " + flag + ", or add --force to empty it first");
+    throw InputError(shown + ": expected a new or empty output folder, but it holds " + detail::some_entries(path) +
+                     "; choose another " + flag + ", or add --force to empty it first");
   }
   const std::string foreign = detail::first_foreign_entry(path);
   if (!foreign.empty()) {
-    throw InputError(shown + ": --force empties only a folder of embevo outputs, and this one holds \"" +
+    throw InputError(shown + ": expected a folder of embevo outputs for --force to empty, but it holds \"" +
                      printable(foreign, 60) + "\"; remove it or choose another " + flag);
   }
 }
@@ -132,7 +132,7 @@ class OutputFolder {
     OutputFolder folder(path, ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
     if (folder.fd_ < 0) throw OutputError(shown + ": cannot open the output folder (" + detail::errno_text(errno) + ")");
     if (::flock(folder.fd_, LOCK_EX | LOCK_NB) != 0) {
-      throw InputError(shown + ": another program is writing into this output folder");
+      throw InputError(shown + ": expected an output folder no other job is writing, but another program holds it");
     }
     // Under the lock: the folder may have changed since the check.
     check_output_folder(path, policy, flag);
@@ -194,14 +194,15 @@ class FolderReadLock {
     if (path.empty()) throw InputError("expected a folder name, got an empty string");
     std::error_code error;
     if (!std::filesystem::is_directory(path, error)) {
-      throw InputError(shown + (std::filesystem::exists(path, error) ? ": is not a folder" : ": no such folder"));
+      throw InputError(shown + (std::filesystem::exists(path, error) ? ": is not a folder, expected a folder"
+                                                                     : ": expected a folder, but there is no such folder"));
     }
     fd_ = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd_ < 0) throw InputError(shown + ": cannot open the folder (" + detail::errno_text(errno) + ")");
+    if (fd_ < 0) throw InputError(shown + ": expected a readable folder, cannot open it (" + detail::errno_text(errno) + ")");
     if (::flock(fd_, LOCK_SH | LOCK_NB) != 0) {
       ::close(fd_);
       fd_ = -1;
-      throw InputError(shown + ": a program is still writing into this folder");
+      throw InputError(shown + ": expected a finished run, but a program is still writing into this folder");
     }
   }
   FolderReadLock(const FolderReadLock&) = delete;

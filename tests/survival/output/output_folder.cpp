@@ -45,8 +45,8 @@ TEST_CASE("OutputFolder: a folder that holds files is refused, naming what it ho
   (void)dir.file("config.json", "{}");
   (void)dir.file("generations.csv", "run\n");
   const std::string m = error_of(dir.path, ExistingOutput::refuse);
-  CHECK_THAT(m, Catch::StartsWith(dir.path.string() + ": the output folder is not empty (it holds config.json, "
-                                                       "generations.csv)") &&
+  CHECK_THAT(m, Catch::StartsWith(dir.path.string() + ": expected a new or empty output folder, but it holds "
+                                                       "config.json, generations.csv;") &&
                     Catch::Contains("--force"));
   CHECK(std::filesystem::exists(dir.path / "config.json"));  // untouched
   SECTION("--force empties a folder of embevo outputs") {
@@ -61,7 +61,7 @@ TEST_CASE("OutputFolder: a folder that holds files is refused, naming what it ho
   SECTION("--force refuses a folder with anything else in it, and leaves it alone") {
     (void)dir.file("notes.txt", "mine");
     CHECK_THAT(error_of(dir.path, ExistingOutput::replace),
-               Catch::Contains("--force empties only a folder of embevo outputs, and this one holds \"notes.txt\""));
+               Catch::Contains("expected a folder of embevo outputs for --force to empty, but it holds \"notes.txt\""));
     std::filesystem::create_directory(dir.path / "populations");
     std::filesystem::remove(dir.path / "notes.txt");
     (void)dir.file("populations/keep.txt", "mine");
@@ -73,7 +73,7 @@ TEST_CASE("OutputFolder: a folder that holds files is refused, naming what it ho
 TEST_CASE("OutputFolder: not a folder, an empty name", "[output_folder]") {
   const embevo_test::ScratchDir dir("out-file");
   const std::string file = dir.file("plain", "x");
-  CHECK_THAT(error_of(file, ExistingOutput::replace), Catch::EndsWith("exists and is not a folder (--out expects a folder)"));
+  CHECK_THAT(error_of(file, ExistingOutput::replace), Catch::EndsWith("exists and is not a folder, expected a folder for --out"));
   CHECK_THAT(error_of("", ExistingOutput::refuse), Catch::Contains("--out: expected a folder name"));
   CHECK_THROWS_AS(OutputFolder::open(std::filesystem::path(file) / "below", ExistingOutput::refuse), OutputError);
 }
@@ -90,7 +90,7 @@ TEST_CASE("OutputFolder: one job at a time per folder; readers wait for the writ
       (void)OutputFolder::open(p, ExistingOutput::replace);
       code = 0;
     } catch (const InputError& e) {
-      code = std::string(e.what()).find("another program is writing into this output folder") != std::string::npos ? 1 : 2;
+      code = std::string(e.what()).find("another program holds it") != std::string::npos ? 1 : 2;
     } catch (...) {
     }
     try {
@@ -109,7 +109,7 @@ TEST_CASE("OutputFolder: one job at a time per folder; readers wait for the writ
 
 TEST_CASE("FolderReadLock: a missing folder or a file is refused", "[output_folder]") {
   const embevo_test::ScratchDir dir("read-lock");
-  CHECK_THROWS_WITH(FolderReadLock(dir.path / "missing"), Catch::EndsWith("no such folder"));
-  CHECK_THROWS_WITH(FolderReadLock(dir.file("f", "")), Catch::EndsWith("is not a folder"));
+  CHECK_THROWS_WITH(FolderReadLock(dir.path / "missing"), Catch::EndsWith("expected a folder, but there is no such folder"));
+  CHECK_THROWS_WITH(FolderReadLock(dir.file("f", "")), Catch::EndsWith("is not a folder, expected a folder"));
   CHECK_NOTHROW(FolderReadLock(dir.path));
 }

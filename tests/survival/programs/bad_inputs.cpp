@@ -90,6 +90,7 @@ std::string judge(const std::string& program, const Outcome& o, const std::strin
   if (line.find('\n') != std::string::npos) return "more than one line on stderr: " + o.stderr_text;
   if (line.rfind(program + ": error: ", 0) != 0) return "not \"" + program + ": error: ...\": " + line;
   if (line.find(names) == std::string::npos) return "does not name " + names + ": " + line;
+  if (line.find("expected") == std::string::npos) return "does not say what was expected: " + line;
   std::size_t entries = 0;
   for (const auto& e : std::filesystem::directory_iterator(cwd)) {
     (void)e;
@@ -184,10 +185,10 @@ TEST_CASE("programs: bad config files, folders and outputs exit 2 with one line 
   // A non-empty --out is refused and left alone; --force refuses a folder that holds other files.
   std::filesystem::create_directory(dir.path / "used");
   (void)dir.file("used/config.json", "{}");
-  check("survival", {"--generations", "1", "--agents", "1", "--out", "used"}, "used: the output folder is not empty", 1);
-  check("bounds", {"--lifetimes", "1", "--out", "used"}, "used: the output folder is not empty", 1);
+  check("survival", {"--generations", "1", "--agents", "1", "--out", "used"}, "used: expected a new or empty output folder", 1);
+  check("bounds", {"--lifetimes", "1", "--out", "used"}, "used: expected a new or empty output folder", 1);
   check("transfer", {"--phase1", "1", "--phase2", "1", "--trials", "1", "--agents", "2", "--out", "used"},
-        "used: the output folder is not empty", 1);
+        "used: expected a new or empty output folder", 1);
   (void)dir.file("used/notes.txt", "mine");
   check("survival", {"--generations", "1", "--agents", "1", "--out", "used", "--force"}, "notes.txt", 1);
   CHECK(std::filesystem::exists(dir.path / "used" / "notes.txt"));
@@ -196,9 +197,9 @@ TEST_CASE("programs: bad config files, folders and outputs exit 2 with one line 
   // --out naming a file; scene's --file that exists; analyze of a folder that is not a run.
   (void)dir.file("plain", "x");
   check("survival", {"--generations", "1", "--out", "plain"}, "plain: exists and is not a folder", 1);
-  check("scene", {"--steps", "1", "--file", "plain"}, "plain: exists; add --force", 1);
+  check("scene", {"--steps", "1", "--file", "plain"}, "plain: expected a new --file, but it exists; add --force", 1);
   check("analyze", {"plain"}, "plain: is not a folder", 1);
-  check("analyze", {"no_such_run"}, "no_such_run: no such folder", 1);
+  check("analyze", {"no_such_run"}, "no_such_run: expected a folder, but there is no such folder", 1);
   std::filesystem::create_directory(dir.path / "run");
   check("analyze", {"run"}, "run/config.json: expected a config file, but there is no such file", 2);
   check("learning_curves", {"--population", "plain"}, "plain: expected valid JSON", 2);
