@@ -1,9 +1,12 @@
 // The six survival programs, run for real on bad input (tests/survival/programs.cmake adds this test with
 // EMBEVO_PROGRAM_DIR, the programs' folder): a quarter of the generated bad command lines
-// (tests/support/bad_command_lines.hpp; the in-process test runs them all) and bad config files and folders.
+// (tests/support/bad_command_lines.hpp; the in-process test runs them all), a sample of the generated malformed
+// configs (tests/support/malformed_configs.hpp; tests/survival/config/config_file.cpp judges them all in process),
+// and bad config files and folders.
 // Each must end with exit code 2 and exactly one line on stderr, "PROGRAM: error: ...", naming the flag, file or
 // key, and must leave nothing behind: the program runs in an empty folder, which must still be empty after.
 #include "support/bad_command_lines.hpp"
+#include "support/malformed_configs.hpp"
 #include "support/scratch_dir.hpp"
 
 #include <catch2/catch.hpp>
@@ -20,6 +23,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -124,6 +128,48 @@ TEST_CASE("programs: generated bad command lines exit 2 with one line and leave 
   for (const auto& f : failures) UNSCOPED_INFO(f);
   CHECK(failures.empty());
   CHECK(ran >= 200);
+}
+
+TEST_CASE("programs: a sample of the generated malformed configs exit 2 with one line naming the file and the key, "
+          "and leave nothing", "[programs]") {
+  const auto all = embevo_test::malformed_configs(20110419);
+  std::vector<const embevo_test::Case*> must_reject;
+  for (const auto& c : all) {
+    if (c.expect == embevo_test::Expect::reject) must_reject.push_back(&c);
+  }
+  const embevo_test::ScratchDir dir("programs-malformed-configs");
+  // The four programs that read a config, in turn; each case's own flaw must be what stops them.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> programs = {
+      {"survival", {"--config", "c.json", "--generations", "1", "--out", "out", "--quiet"}},
+      {"transfer", {"--config", "c.json", "--phase1", "1", "--phase2", "1", "--trials", "1", "--out", "out", "--quiet"}},
+      {"bounds", {"--config", "c.json", "--lifetimes", "1", "--out", "out", "--quiet"}},
+      {"scene", {"--config", "c.json", "--steps", "1", "--file", "scene.json"}},
+  };
+  std::vector<std::string> failures;
+  int ran = 0;
+  const std::size_t stride = 37;  // about 370 of the must-reject cases, spread over every kind
+  for (std::size_t i = 0; i < must_reject.size(); i += stride) {
+    const embevo_test::Case& c = *must_reject[i];
+    (void)dir.file("c.json", c.text);
+    const auto& [program, args] = programs[static_cast<std::size_t>(ran) % programs.size()];
+    const Outcome o = run(program, args, dir.path);
+    ++ran;
+    std::string problem = judge(program, o, "error: c.json: ", dir.path, 1);
+    if (problem.empty() && !c.keys.empty()) {
+      bool named = false;
+      for (const auto& k : c.keys) named = named || o.stderr_text.find(k) != std::string::npos;
+      if (!named) problem = "does not name " + c.keys.front() + ": " + o.stderr_text;
+    }
+    if (!problem.empty()) {
+      failures.push_back(program + " on " + c.kind + " " + survival::printable(c.text, 120) + ": " + problem);
+    }
+    std::filesystem::remove_all(dir.path);
+    std::filesystem::create_directories(dir.path);
+  }
+  std::printf("programs: %d generated malformed configs run, %zu failures\n", ran, failures.size());
+  for (std::size_t i = 0; i < failures.size() && i < 30; ++i) UNSCOPED_INFO(failures[i]);
+  CHECK(failures.empty());
+  CHECK(ran >= 300);
 }
 
 TEST_CASE("programs: bad config files, folders and outputs exit 2 with one line and leave nothing", "[programs]") {
