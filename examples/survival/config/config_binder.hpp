@@ -115,6 +115,14 @@ inline std::string describe_json_value(const nlohmann::json& v) {
   }
 }
 
+// A value rejected where an integer is expected: as describe_json_value, but a float that holds an integer is
+// shown as written ("4.0", not "4"), so that "expected an integer in [1, 16], got 4.0" makes sense.
+inline std::string describe_json_value_as_integer(const nlohmann::json& v) {
+  std::string text = describe_json_value(v);
+  if (v.is_number_float() && text.find_first_not_of("-0123456789") == std::string::npos) text += ".0";
+  return text;
+}
+
 class ConfigBinder {
  public:
   enum class Mode { read, write, document };
@@ -176,7 +184,7 @@ class ConfigBinder {
     } else if (v.is_number_integer()) {
       ok = v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
     }
-    if (!ok) fail(key, expected, v);
+    if (!ok) throw ConfigError(path(key), "expected " + expected + ", got " + describe_json_value_as_integer(v));
     field = static_cast<int>(v.get<std::int64_t>());
     return true;
   }
@@ -187,7 +195,9 @@ class ConfigBinder {
       return false;
     }
     const nlohmann::json& v = *find(key);
-    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0)) fail(key, expected, v);
+    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0)) {
+      throw ConfigError(path(key), "expected " + expected + ", got " + describe_json_value_as_integer(v));
+    }
     field = v.get<std::uint64_t>();
     return true;
   }
@@ -282,7 +292,8 @@ class ConfigBinder {
       std::string known;
       for (const auto& k : claimed_) known += (known.empty() ? "" : ", ") + k;
       const std::string suggestion = closest_key(item.key());
-      throw ConfigError(path(printable(item.key(), 40)),
+      // An empty key is shown as "" so that the message still names it.
+      throw ConfigError(path(item.key().empty() ? std::string("\"\"") : printable(item.key(), 40)),
                         "unknown key, expected one of the keys" + (prefix_.empty() ? "" : " in " + prefix_) + " (" +
                             (suggestion.empty() ? "" : "did you mean \"" + suggestion + "\"? ") + known + ")");
     }

@@ -112,6 +112,14 @@ TEST_CASE("ConfigBinder: rejections say what was expected and describe what was 
   CHECK(read_error(json::parse(R"({"s": {"nn": 1}})")) ==
         "s.nn: unknown key, expected one of the keys in s (did you mean \"s.n\"? angle_deg, b, c, n, pair, x)");
   CHECK(read_error(json::parse(R"({"t": 1})")) == "t: unknown key, expected one of the keys (did you mean \"s\"? s)");
+  // An integer written as a float is shown as written, so the message does not read "got 4" for an integer key.
+  CHECK(read_error(json::parse(R"({"s": {"n": 4.0}})")) == "s.n: expected an integer in [1, 9], got 4.0");
+  CHECK(read_error(json::parse(R"({"s": {"n": 1e3}})")) == "s.n: expected an integer in [1, 9], got 1000.0");
+  CHECK(read_error(json::parse(R"({"s": {"n": -0.0}})")) == "s.n: expected an integer in [1, 9], got -0.0");
+  CHECK(read_error(json::parse(R"({"s": {"n": 2.5}})")) == "s.n: expected an integer in [1, 9], got 2.5");
+  // An empty key is named as "".
+  CHECK_THAT(read_error(json::parse(R"({"s": {"": 1}})")), Catch::StartsWith("s.\"\": unknown key"));
+  CHECK_THAT(read_error(json::parse(R"({"": 1})")), Catch::StartsWith("\"\": unknown key"));
   // A value built in code can hold what JSON text cannot: NaN, infinities, subnormals.
   CHECK(read_error(json{{"s", {{"x", std::numeric_limits<double>::quiet_NaN()}}}}) == "s.x: expected a number in (0, 1], got nan");
   CHECK(read_error(json{{"s", {{"x", 4e-320}}}}) == "s.x: expected a number in (0, 1], got 4e-320");
