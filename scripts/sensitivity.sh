@@ -4,14 +4,17 @@
 #
 # Usage: scripts/sensitivity.sh [--base PRESET] [--runs N] [--generations G] [--seed S] [--stage singles|combos|all]
 #                               [--out DIR] [--only NAME[,NAME...]]
-#   --base      the model every variant changes: a preset of examples/survival/presets/ (default: paper, the
-#               chosen defaults; stop_contacts is the first model). Variants are JSON overrides merged over it.
+#   --base      the model every variant changes: a preset of examples/survival/presets/ by name, or a JSON file
+#               (default: paper, the chosen defaults; first_model is the first model). Variants are JSON overrides
+#               merged over it.
 #   --runs, --generations, --seed   per variant and scheme (default 8 x 150, seed 7)
 #   --stage     singles: each reading alone; combos: the combinations below; all (default): both
 #   --only      run just these variants (names as in the lists below)
 #   --out       output root (default out/sensitivity): one survival folder per variant, table.md, table.csv
-# Both selection schemes run for every variant. Runs already present (DIR/VARIANT/summary.json) are kept, so an
-# interrupted screen continues where it stopped. The table is written by scripts/screen_table.py.
+# Both selection schemes run for every variant, and the bounds program (hand-written controllers: what the
+# variant's arena allows at all) into DIR/VARIANT/bounds/. Runs already present (DIR/VARIANT/summary.json) are
+# kept, so an interrupted screen continues where it stopped. The table is written by scripts/screen_table.py,
+# with the oracle forager's captures and the oracle mater's matings per lifetime.
 # Takes about 1 core-minute per variant and scheme at 8 x 150 (2.0 M agent-steps/s).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -36,15 +39,17 @@ while [[ $# -gt 0 ]]; do
   esac
 done
 preset="$root/examples/survival/presets/$base.json"
+[[ -f $base ]] && preset=$base
 [[ -f $preset ]] || { echo "sensitivity.sh: no preset $preset" >&2; exit 2; }
 
 build="$root/build"
 if [[ ! -x $build/examples/survival ]]; then
   "$root/scripts/install-deps.sh"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" --target survival -j "$(nproc)"
+  cmake --build "$build" --target survival bounds -j "$(nproc)"
 fi
 survival="$build/examples/survival"
+bounds="$build/examples/bounds"
 
 # name|JSON override (merged over the base preset). "base" is the base model itself.
 singles=(
@@ -77,10 +82,13 @@ singles=(
   'shaping_init_0.3|{"genotype":{"shaping_init_stddev":0.3}}'
 )
 combos=(
+  # The calibration rule's greedy path (docs/RESULTS.md): from the best candidate (slide), the other candidates
+  # (blocked_turns, wheel_base_0.09, occlusion) added in the order of their single D, kept when D falls > 0.1.
+  'slide+wheel_base_0.09|{"arena":{"contacts":"slide"},"robot":{"wheel_base":0.09}}'
+  'slide+wheel_base_0.09+occlusion|{"arena":{"contacts":"slide"},"robot":{"wheel_base":0.09},"vision":{"occlusion":true}}'
+  # Earlier guesses (before the rule), kept for comparison.
   'slide+answers|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true}}'
   'slide+answers+step_active|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true},"learning":{"step_divisor":"active_features"}}'
-  'slide+answers+capture_0.11|{"arena":{"contacts":"slide","capture_distance":0.11},"task":{"cooldown_answers":true}}'
-  'slide+answers+step_active+occlusion|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true},"learning":{"step_divisor":"active_features"},"vision":{"occlusion":true}}'
 )
 case "$stage" in
   singles) variants=("${singles[@]}") ;;
@@ -97,9 +105,13 @@ for entry in "${variants[@]}"; do
   if [[ -n $only && ",$only," != *",$name,"* ]]; then continue; fi
   dir="$out/$name"
   table_args+=("$name=$dir")
-  [[ -f $dir/summary.json ]] && continue
-  rm -rf "$dir"
   config="$out/$name.json"
+  if [[ -f $dir/summary.json ]]; then
+    [[ -f $dir/bounds/bounds_summary.json || ! -f $config ]] ||
+      "$bounds" --config "$config" --lifetimes 200 --seed "$seed" --threads "$(nproc)" --quiet --out "$dir/bounds"
+    continue
+  fi
+  rm -rf "$dir"
   # The base preset with the override merged over it (Debian's python3, standard library only).
   /usr/bin/python3 - "$preset" "$override" "$config" <<'EOF'
 import json, sys
@@ -113,6 +125,7 @@ EOF
   echo "== $name" >&2
   "$survival" --config "$config" --selection both --runs "$runs" --generations "$generations" --seed "$seed" \
     --threads "$(nproc)" --save-every 0 --quiet --out "$dir"
+  "$bounds" --config "$config" --lifetimes 200 --seed "$seed" --threads "$(nproc)" --quiet --out "$dir/bounds"
 done
 gens="50,100,$generations"
 [[ $generations -le 100 ]] && gens="50,$generations"

@@ -10,6 +10,9 @@
 #include "survival/experiment/program_options.hpp"
 #include "survival/output/atomic_file.hpp"
 #include "survival/output/output_folder.hpp"
+#include "survival/replay/evolution_replay.hpp"
+#include "survival/replay/replay_format.hpp"
+#include "survival/replay/replay_request.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -21,7 +24,11 @@
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <system_error>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -53,24 +60,42 @@ int main(int argc, char** argv) {
     if (!cli.parse(argc, argv)) return 0;
     survival::SurvivalConfig config = cli.resolve();
     // The schemes to run: --selection when given, else the config's own.
-    std::vector<std::string> selections;
-    if (o.selection == "both") {
-      selections = {"embodied", "centralized"};
-    } else if (!o.selection.empty()) {
-      selections = {o.selection};
-    } else {
-      selections = {config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized"};
-    }
-    const auto jobs = survival::make_jobs(config, selections);
+    const std::vector<std::string> selections = survival::survival_selections(o, config);
+    auto jobs = survival::make_jobs(config, selections);
     // Everything that can fail is checked before any output is written or long work starts: each scheme's
-    // configuration whole, then a world and the scheduler built from it; then the output folder.
+    // configuration whole, then a world and the scheduler built from it; the replay asked for (its flags, its
+    // file, its recorder); then the output folder.
     for (const auto& job : jobs) {
       if (job.run != 0) continue;
       cli.check(job.config);
       survival::check_runnable(job.config);
     }
+    survival::check_replay_options("survival", cli, o, config);
+    const survival::ReplayRequest& record = o.record;
+    // The recorded run, if any: its job carries the replay (built here, so that a recorder the run cannot use
+    // fails before any output).
+    std::optional<survival::EvolutionReplay> replay;
+    survival::RunJob* recorded = nullptr;
+    if (record.enabled()) {
+      for (auto& job : jobs) {
+        const bool embodied = job.config.evolution.selection == embevo::SelectionScheme::embodied;
+        if (job.run == record.run && (embodied ? "embodied" : "centralized") == record.selection) recorded = &job;
+      }
+      if (recorded == nullptr) throw std::logic_error("survival: the recorded run is not among the jobs");
+      replay.emplace(record, recorded->config);
+      recorded->replay = &*replay;
+    }
     const survival::OutputFolder out = survival::OutputFolder::open(cli.out(), cli.existing_output());
     state.started = true;
+    if (record.enabled()) {
+      const auto folder = std::filesystem::path(record.file).parent_path();
+      std::error_code error;
+      if (!folder.empty()) std::filesystem::create_directories(folder, error);
+      if (error) {
+        throw survival::OutputError(survival::printable(folder.string(), 300) + ": cannot create the replay's folder (" +
+                                    error.message() + ")");
+      }
+    }
     // run.threads does not change any result, so config.json records the default (summary.json has the count):
     // the same run gives the same config.json whatever --threads is.
     survival::SurvivalConfig written = jobs.front().config;
@@ -119,6 +144,26 @@ int main(int argc, char** argv) {
     }
     summary["final"] = finals;
     survival::write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+    if (replay) {
+      const survival::ReplayRecorder& recorder = replay->recorder();
+      if (recorder.frames() == 0) {
+        throw survival::OutputError(survival::printable(record.file, 300) +
+                                    ": the stretch to record never ran (no replay written; the other outputs are in " +
+                                    survival::printable(out.path().string(), 300) + ")");
+      }
+      survival::SurvivalConfig replay_config = recorded->config;
+      replay_config.run.threads = survival::RunConfig{}.threads;  // as config.json: the same file whatever --threads
+      nlohmann::ordered_json info;
+      info["program"] = "survival";
+      info["source"] = {{"run", record.run}, {"selection", record.selection},
+                        {"seed", survival::run_seed(config.run.seed, record.run)}, {"master_seed", config.run.seed}};
+      info["stretch"] = survival::stretch_json(record.stretch);
+      info["config"] = nlohmann::ordered_json::parse(survival::config_json(replay_config));
+      const std::string bytes = survival::encode_replay(recorder.finish(std::move(info)));
+      survival::write_file_atomically(record.file, bytes);
+      std::fprintf(stderr, "survival: replay of %zu frames (%.2f MB) written to %s\n", recorder.frames(),
+                   static_cast<double>(bytes.size()) / 1e6, survival::printable(record.file, 300).c_str());
+    }
     std::fprintf(stderr, "survival: %zu run(s), %lld agent-steps in %.1f s (%.2f M agent-steps/s); outputs in %s\n",
                  results.size(), static_cast<long long>(agent_steps), wall,
                  wall > 0 ? static_cast<double>(agent_steps) / wall / 1e6 : 0.0,

@@ -11,6 +11,9 @@
 #include "survival/experiment/program_options.hpp"
 #include "survival/output/atomic_file.hpp"
 #include "survival/output/output_folder.hpp"
+#include "survival/replay/replay_format.hpp"
+#include "survival/replay/replay_recorder.hpp"
+#include "survival/replay/replay_request.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -26,7 +29,9 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -56,19 +61,54 @@ int best_index(const std::vector<survival::AgentSummary>& agents, int robot) {
   return best;
 }
 
+// Records every step of a test lifetime: robot r is controlled by agent index[r] of phase 2's last generation
+// until it dies; its energy after the step is UpdateEnergy's (Algorithm 2 line 13), as evaluate_lifetime has it.
+struct TestRecording {
+  survival::ReplayRecorder* recorder;
+  const survival::SurvivalWorld* world;
+  std::vector<int> index;
+  int generation;
+  double max_energy;
+
+  void operator()(int t, std::span<const survival::SurvivalWorld::Slot> slots) const {
+    std::vector<survival::ReplayController> controllers(slots.size());
+    for (std::size_t r = 0; r < slots.size(); ++r) {
+      const auto& s = slots[r];
+      if (s.agent == nullptr) continue;  // dead: its robot stands idle
+      auto& c = controllers[r];
+      c.agent = s.agent;
+      c.genotype = s.genotype;
+      c.index = index[r];
+      c.generation = generation;
+      c.round = 1;
+      c.time_sharing = 1;
+      c.energy = embevo::updated_energy(s.energy, s.outcome.energy_delta, max_energy);
+      c.died = embevo::energy_depleted(c.energy);  // Algorithm 1 lines 16-17
+    }
+    recorder->record(t, *world, controllers);
+  }
+};
+
 // One test lifetime: each robot controlled by its own individual for N_ts x T_ts steps without time-sharing
-// turns (one continuous control period), Theta = 0 at the start, energy as in evolution.
+// turns (one continuous control period), Theta = 0 at the start, energy as in evolution. With a `recorder`,
+// every step goes into it, robot r's agent named by agent_index[r] of `generation`.
 std::vector<TrialResult> test_lifetime(const survival::SurvivalConfig& config, const embevo::GenotypeLayout& layout,
-                                       const std::vector<embevo::Genotype>& genotypes, bool shaping, std::uint64_t seed) {
+                                       const std::vector<embevo::Genotype>& genotypes, bool shaping, std::uint64_t seed,
+                                       survival::ReplayRecorder* recorder = nullptr,
+                                       const std::vector<int>& agent_index = {}, int generation = 0) {
   survival::SurvivalConfig c = config;
   c.learning.shaping = shaping;
   survival::SurvivalWorld world(c, layout, seed);
   const embevo::LifetimeConfig lifetime{c.evolution.num_time_sharings * c.evolution.time_sharing_steps,
                                         c.evolution.initial_energy, c.evolution.max_energy};
+  const std::span<const embevo::Genotype> g(genotypes);
+  const auto records =
+      recorder == nullptr
+          ? embevo::evaluate_lifetime(world, g, lifetime)
+          : embevo::evaluate_lifetime(world, g, lifetime,
+                                      TestRecording{recorder, &world, agent_index, generation, lifetime.max_energy});
   std::vector<TrialResult> result;
-  for (const auto& r : embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes), lifetime)) {
-    result.push_back({r.matings, r.task_events, r.steps_lived});
-  }
+  for (const auto& r : records) result.push_back({r.matings, r.task_events, r.steps_lived});
   return result;
 }
 
@@ -80,10 +120,12 @@ struct TransferRun {
   std::vector<std::vector<TrialResult>> without_shaping;  // [trial][robot]
   survival::RunResult phase1;
   survival::RunResult phase2;
+  std::string replay;  // the recorded test lifetime's replay file (empty: none recorded in this run)
+  std::size_t replay_frames = 0;
 };
 
 TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::SurvivalConfig& small, int phase1,
-                         int phase2, int trials, int run) {
+                         int phase2, int trials, int run, const survival::ReplayRequest& record) {
   TransferRun t;
   t.run = run;
   t.seed = survival::run_seed(large.run.seed, run);
@@ -123,15 +165,35 @@ TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::
   }
   // The best individual of each subpopulation in phase 2's last generation.
   const survival::SavedPopulation& last = t.phase2.populations.back();
+  std::vector<int> best_agent;  // its index in the subpopulation
   for (int r = 0; r < small.robots; ++r) {
     const int b = best_index(last.agents, r);
     t.best.push_back(last.genotypes[static_cast<std::size_t>(b)]);
+    best_agent.push_back(last.agents[static_cast<std::size_t>(b)].index);
   }
-  // Phase 3: test lifetimes, the same world seeds with and without shaping.
+  // Phase 3: test lifetimes, the same world seeds with and without shaping; one of them recorded, if asked.
   for (int trial = 0; trial < trials; ++trial) {
     const std::uint64_t seed3 = embevo::derive_seed(embevo::derive_seed(t.seed, 3), static_cast<std::uint64_t>(trial));
-    t.with_shaping.push_back(test_lifetime(c2, layout, t.best, true, seed3));
-    t.without_shaping.push_back(test_lifetime(c2, layout, t.best, false, seed3));
+    for (const bool shaping : {true, false}) {
+      auto& results = shaping ? t.with_shaping : t.without_shaping;
+      if (!record.enabled() || record.run != run || record.trial != trial || record.shaping != shaping) {
+        results.push_back(test_lifetime(c2, layout, t.best, shaping, seed3));
+        continue;
+      }
+      survival::SurvivalConfig tested = c2;
+      tested.learning.shaping = shaping;
+      survival::ReplayRecorder recorder(tested, layout);
+      results.push_back(test_lifetime(c2, layout, t.best, shaping, seed3, &recorder, best_agent, last.generation));
+      nlohmann::ordered_json info;
+      info["program"] = "transfer";
+      info["source"] = {{"run", run}, {"phase", 3}, {"trial", trial}, {"shaping", shaping}, {"seed", t.seed},
+                        {"master_seed", large.run.seed}};
+      info["stretch"] = {{"kind", "test_lifetime"}, {"trial", trial}, {"shaping", shaping}};
+      tested.run.threads = survival::RunConfig{}.threads;  // the same file whatever --threads
+      info["config"] = nlohmann::ordered_json::parse(survival::config_json(tested));
+      t.replay = survival::encode_replay(recorder.finish(std::move(info)));
+      t.replay_frames = recorder.frames();
+    }
   }
   return t;
 }
@@ -178,13 +240,31 @@ int main(int argc, char** argv) {
       }
       survival::check_runnable(c1);
       survival::check_runnable(c2);
+      // The replay asked for: its flags and its file, and a recorder of the tested configuration.
+      survival::check_replay_options("transfer", cli, o, config);
+      if (o.record.enabled()) {
+        survival::SurvivalConfig tested = c2;
+        tested.learning.shaping = o.record.shaping;
+        const survival::ReplayRecorder probe(tested, embevo::paper_genotype_layout(tested.genotype));
+        (void)probe;
+      }
     }
+    const survival::ReplayRequest& record = o.record;
     const survival::OutputFolder out = survival::OutputFolder::open(cli.out(), cli.existing_output());
     state.started = true;
     // run.threads changes no result, so config.json records the default (as survival's does).
     survival::SurvivalConfig written = config;
     written.run.threads = survival::RunConfig{}.threads;
     survival::write_file_atomically(out / "config.json", survival::config_json(written));
+    if (record.enabled()) {
+      const auto folder = std::filesystem::path(record.file).parent_path();
+      std::error_code error;
+      if (!folder.empty()) std::filesystem::create_directories(folder, error);
+      if (error) {
+        throw survival::OutputError(survival::printable(folder.string(), 300) + ": cannot create the replay's folder (" +
+                                    error.message() + ")");
+      }
+    }
     const auto start = std::chrono::steady_clock::now();
     std::vector<TransferRun> runs(static_cast<std::size_t>(config.run.runs));
     std::atomic<int> next{0};
@@ -193,7 +273,7 @@ int main(int argc, char** argv) {
     auto worker = [&]() {
       for (int i = next.fetch_add(1); i < config.run.runs; i = next.fetch_add(1)) {
         try {
-          runs[static_cast<std::size_t>(i)] = run_transfer(config, small, phase1, phase2, trials, i);
+          runs[static_cast<std::size_t>(i)] = run_transfer(config, small, phase1, phase2, trials, i, record);
           if (!cli.quiet()) std::fprintf(stderr, "transfer: run %d done\n", i);
         } catch (...) {
           std::lock_guard<std::mutex> guard(lock);
@@ -243,6 +323,12 @@ int main(int argc, char** argv) {
       summary["batteries_without_shaping_CR" + std::to_string(r + 1)] = mean_std_json(b_without[r]);
     }
     survival::write_file_atomically(out / "transfer_summary.json", summary.dump(2) + "\n");
+    if (record.enabled()) {
+      const TransferRun& recorded = runs[static_cast<std::size_t>(record.run)];
+      survival::write_file_atomically(record.file, recorded.replay);
+      std::fprintf(stderr, "transfer: replay of %zu frames (%.2f MB) written to %s\n", recorded.replay_frames,
+                   static_cast<double>(recorded.replay.size()) / 1e6, survival::printable(record.file, 300).c_str());
+    }
     std::fprintf(stderr, "transfer: matings with shaping %.2f ± %.2f, without %.2f ± %.2f (%.0f s); outputs in %s\n",
                  summary["matings_with_shaping"]["mean"].get<double>(), summary["matings_with_shaping"]["std"].get<double>(),
                  summary["matings_without_shaping"]["mean"].get<double>(),

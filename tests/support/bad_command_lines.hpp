@@ -3,7 +3,9 @@
 // (tests/survival/programs/bad_command_lines.cpp). Every option of every program gets: no value, another
 // option as its value, an empty value, values that are not plain decimal numbers (a sign, spaces, hex, an
 // exponent, a fraction, other digits), values out of range, and a repetition; plus unknown options, stray
-// arguments and the issue's cases (--out --quiet, --runs --generations 1, --seed " -1", --config "", --out '').
+// arguments and the issue's cases (--out --quiet, --runs --generations 1, --seed " -1", --config "", --out ''),
+// and replays that cannot be (a --record* flag without --record or --record-generation, a run, generation,
+// robot, agent, time-sharing or trial that does not exist, a folder or an impossible path as the file).
 // Each case names what its one-line rejection must contain.
 #pragma once
 
@@ -46,7 +48,7 @@ inline std::vector<OptionInfo> options_of(const std::string& program) {
     const bool positional = opt->nonpositional() == false;
     const bool takes_value = opt->get_expected_min() > 0;
     const std::string type = opt->get_type_name();
-    const bool numeric = type == "N" || type == "T" || type == "S" || type == "K";
+    const bool numeric = type == "N" || type == "T" || type == "S" || type == "K" || type == "G" || type == "R";
     out.push_back({positional ? name : name, takes_value, numeric, positional});
   }
   return out;
@@ -98,6 +100,10 @@ inline std::vector<BadCommandLine> bad_command_lines(std::uint64_t seed) {
         if (f != "--seed" && f != "--steps" && f != "--save-every") cases.push_back({program, with_base({f, "0"}), f});
       } else if (f == "--selection") {
         for (const char* v : {"random", "Embodied", "both ", "embodied,centralized"}) cases.push_back({program, with_base({f, v}), f});
+      } else if (f == "--record-selection") {
+        for (const char* v : {"both", "Embodied", "random"}) cases.push_back({program, with_base({f, v}), f});
+      } else if (f == "--record-shaping") {
+        for (const char* v : {"yes", "ON", "1"}) cases.push_back({program, with_base({f, v}), f});
       } else if (f == "--controllers") {
         for (const char* v : {"psychic", "oracle_forager,,random", ",", "camera, random"}) {
           cases.push_back({program, with_base({f, v}), f});
@@ -124,6 +130,25 @@ inline std::vector<BadCommandLine> bad_command_lines(std::uint64_t seed) {
   cases.push_back({"analyze", {"a", "b"}, "b"});
   cases.push_back({"analyze", {""}, "FOLDER"});
   cases.push_back({"learning_curves", {}, "--population"});
+  // Replays (--record*): flags that need another, values the configuration rules out, files that cannot be.
+  cases.push_back({"survival", {"--record-agent", "1"}, "--record-agent"});
+  cases.push_back({"survival", {"--record", "r.replay", "--record-run", "1"}, "--record-run"});
+  cases.push_back({"survival", {"--record", "r.replay", "--record-robot", "1"}, "--record-robot"});
+  cases.push_back({"survival", {"--record", "r.replay", "--record-generation", "1", "--record-last", "5"}, "--record-last"});
+  cases.push_back({"survival", {"--generations", "3", "--record", "r.replay", "--record-generation", "4"},
+                   "--record-generation"});
+  cases.push_back({"survival", {"--agents", "3", "--record", "r.replay", "--record-generation", "1", "--record-agent", "3"},
+                   "--record-agent"});
+  cases.push_back({"survival", {"--record", "r.replay", "--record-generation", "1", "--record-time-sharing", "61"},
+                   "--record-time-sharing"});
+  cases.push_back({"survival", {"--selection", "centralized", "--record", "r.replay", "--record-selection", "embodied"},
+                   "--record-selection"});
+  cases.push_back({"survival", {"--record", "."}, "--record"});
+  cases.push_back({"survival", {"--record", "/dev/null/r.replay"}, "--record"});
+  cases.push_back({"survival", {"--out", "o", "--record", "o"}, "--record"});
+  cases.push_back({"transfer", {"--record-shaping", "off"}, "--record-shaping"});
+  cases.push_back({"transfer", {"--trials", "2", "--record", "r.replay", "--record-trial", "2"}, "--record-trial"});
+  cases.push_back({"transfer", {"--record", "r.replay", "--record-run", "1"}, "--record-run"});
   return cases;
 }
 

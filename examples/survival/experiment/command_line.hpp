@@ -174,12 +174,15 @@ class CommandLine {
     for (const auto& f : flags) add_model_flag(f);
   }
 
-  // A program's own integer flag in [lo, hi].
-  void add_integer(const std::string& flag, int& target, int lo, int hi, const std::string& value_name,
-                   const std::string& help) {
+  // A program's own integer flag in [lo, hi] (0 <= lo <= hi, both representable in Int). The help shows
+  // `default_text`, or the target's value when it is empty.
+  template <class Int>
+  void add_integer(const std::string& flag, Int& target, long long lo, long long hi, const std::string& value_name,
+                   const std::string& help, const std::string& default_text = "") {
     std::string& text = own_text_[flag];
     const std::string expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    app_.add_option(flag, text, help + " (" + expected + "; default " + std::to_string(target) + ")")
+    const std::string shown_default = default_text.empty() ? std::to_string(target) : default_text;
+    app_.add_option(flag, text, help + " (" + expected + "; default " + shown_default + ")")
         ->type_name(value_name)
         ->check(CLI::Validator(
             [expected, lo, hi, &target](std::string& value) -> std::string {
@@ -187,7 +190,7 @@ class CommandLine {
               if (!v || *v < static_cast<std::uint64_t>(lo) || *v > static_cast<std::uint64_t>(hi)) {
                 return "expected " + expected + ", got " + detail::shown_value(value);
               }
-              target = static_cast<int>(*v);
+              target = static_cast<Int>(*v);
               return "";
             },
             "", ""));
@@ -239,6 +242,19 @@ class CommandLine {
   }
 
   [[nodiscard]] bool given(const std::string& flag) const { return app_.count(flag) > 0; }
+
+  // The options given whose names start with `prefix`, each once, in the order of the command line.
+  [[nodiscard]] std::vector<std::string> given_in_order(const std::string& prefix) const {
+    std::vector<std::string> names;
+    for (const CLI::Option* opt : app_.parse_order()) {
+      const std::string& name = opt->get_name();
+      if (name.rfind(prefix, 0) != 0) continue;
+      bool seen = false;
+      for (const auto& n : names) seen = seen || n == name;
+      if (!seen) names.push_back(name);
+    }
+    return names;
+  }
 
   // The configuration: `base`, then --config, then the model flags that were given; validated whole. Throws
   // ConfigError naming the file and the key (and the flag when one set that key).

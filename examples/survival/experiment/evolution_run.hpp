@@ -4,6 +4,7 @@
 #pragma once
 
 #include "survival/config/survival_config.hpp"
+#include "survival/replay/evolution_replay.hpp"
 #include "survival/task/survival_world.hpp"
 
 #include <embevo/evolution/embodied_evolution.hpp>
@@ -142,15 +143,17 @@ inline bool is_saved_generation(int generation, const SurvivalConfig& c) {
 // Collects the scheduler's records into rows and saved populations.
 class RunRecorder {
  public:
+  // `replay`: a replay recording the run, told of each ending lifetime (replay/evolution_replay.hpp), or nullptr.
   RunRecorder(const SurvivalConfig& config, const embevo::GenotypeLayout& layout, RunResult& result,
-              RunProgress* progress)
-      : config_(&config), result_(&result), progress_(progress),
+              RunProgress* progress, EvolutionReplay* replay = nullptr)
+      : config_(&config), result_(&result), progress_(progress), replay_(replay),
         alpha_(layout.segment(embevo::paper_segment::alpha).offset),
         gamma_(layout.segment(embevo::paper_segment::gamma).offset),
         lambda_(layout.segment(embevo::paper_segment::lambda).offset),
         tau_(layout.segment(embevo::paper_segment::tau).offset) {}
 
   void on_agent_record(const embevo::AgentRecord& r) {
+    if (replay_ != nullptr) replay_->on_agent_record(r);
     const int generation = r.generation + 1;
     if (generation > config_->evolution.generations) return;  // robots that run on while others finish
     Pending& p = pending_[generation];
@@ -200,6 +203,7 @@ class RunRecorder {
   const SurvivalConfig* config_;
   RunResult* result_;
   RunProgress* progress_;
+  EvolutionReplay* replay_;
   int alpha_;
   int gamma_;
   int lambda_;
@@ -217,20 +221,31 @@ inline std::uint64_t evolution_seed(std::uint64_t run_seed_value) { return embev
 
 // Runs one evolutionary run to its last generation. The first generation is random (Algorithm 1 line 1) unless
 // `initial_population` gives its N_sub x N_va genotypes (robot by robot), e.g. a population saved by another run.
+// With a `replay`, the run is stepped one world step at a time and the replay records its stretch
+// (replay/evolution_replay.hpp); the run itself, and so its results, are the same.
 inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgress* progress = nullptr,
-                               std::span<const embevo::Genotype> initial_population = {}) {
+                               std::span<const embevo::Genotype> initial_population = {},
+                               EvolutionReplay* replay = nullptr) {
   RunResult result;
   result.run = run;
   result.selection = config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized";
   result.seed = run_seed(config.run.seed, run);
   const embevo::GenotypeLayout layout = embevo::paper_genotype_layout(config.genotype);
   SurvivalWorld world(config, layout, world_seed(result.seed));
-  RunRecorder recorder(config, layout, result, progress);
+  RunRecorder recorder(config, layout, result, progress, replay);
   const auto start = std::chrono::steady_clock::now();
   embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
       world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
   if (!initial_population.empty()) evolution.set_population(initial_population);
-  evolution.run();
+  if (replay == nullptr) {
+    evolution.run();
+  } else {
+    while (!evolution.finished()) {
+      replay->before_step(evolution);
+      evolution.run_step();
+      replay->after_step(evolution, world);
+    }
+  }
   result.agent_steps = evolution.agent_steps();
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -5,6 +5,7 @@
 #include "survival/bounds/controllers.hpp"
 #include "survival/experiment/command_line.hpp"
 #include "survival/input/text.hpp"
+#include "survival/replay/replay_request.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -17,6 +18,9 @@ namespace survival {
 struct ProgramOptions {
   // survival
   std::string selection;  // empty: the config's evolution.selection
+  // survival, transfer: the replay to record (--record*; settled by check_replay_options)
+  ReplayRequest record;
+  std::string record_shaping = "on";  // transfer's --record-shaping
   // transfer
   int phase1 = 100;
   int phase2 = 100;
@@ -71,6 +75,70 @@ inline std::string program_description(const std::string& program) {
   throw std::logic_error("no program " + program);
 }
 
+namespace detail {
+
+// The largest value of a --record* number (the checks against the configuration bound it further).
+constexpr long long kReplayLimit = 1000000000;
+
+// survival's and transfer's --record FILE and the flags choosing the stretch (docs/OUTPUTS.md, "Replays").
+inline void define_replay_options(const std::string& program, CommandLine& cli, ProgramOptions& o) {
+  ReplayRequest& r = o.record;
+  const bool survival = program == "survival";
+  cli.add_text("--record", r.file, "FILE",
+               survival ? "also write a replay of one stretch of one run, for the viewer (docs/OUTPUTS.md); the "
+                          "stretch: the last 1200 steps, or the --record-* flags' (new file, unless --force)"
+                        : "also write a replay of one test lifetime of phase 3, for the viewer (docs/OUTPUTS.md) "
+                          "(new file, unless --force)",
+               "a file name");
+  cli.app().get_option("--force")->description(
+      "empty the output folder first (only a folder of embevo outputs), and replace an existing --record file");
+  cli.add_integer("--record-run", r.run, 0, kReplayLimit, "K", "record run K (0-based, below run.runs)");
+  if (survival) {
+    cli.add_choice("--record-selection", r.selection, {"embodied", "centralized"}, "S",
+                   "record the run of scheme S (default: the first of --selection)");
+    cli.add_integer("--record-last", r.stretch.steps, 1, kReplayLimit, "N", "record the last N world steps of the run");
+    cli.add_integer("--record-generation", r.stretch.generation, 1, kReplayLimit, "G",
+                    "record generation G (1-based, as generations.csv) of robot --record-robot", "none");
+    cli.add_integer("--record-robot", r.stretch.robot, 0, kReplayLimit, "R",
+                    "with --record-generation: the robot (0-based, below robots)");
+    cli.add_integer("--record-time-sharing", r.stretch.time_sharing, 1, kReplayLimit, "K",
+                    "with --record-generation: only the robot's K-th time-sharing of it (1-based)", "all of them");
+    cli.add_integer("--record-agent", r.stretch.agent, 0, kReplayLimit, "N",
+                    "with --record-generation: only the lifetime of the robot's agent N (0-based)", "all agents");
+  } else {
+    cli.add_integer("--record-trial", r.trial, 0, kReplayLimit, "T", "record trial T (0-based, below --trials)");
+    cli.add_choice("--record-shaping", o.record_shaping, {"on", "off"}, "S",
+                   "record the test with (on, the default) or without (off) the evolved shaping rewards");
+  }
+}
+
+}  // namespace detail
+
+// survival's schemes to run: --selection when given, else the config's own evolution.selection.
+inline std::vector<std::string> survival_selections(const ProgramOptions& o, const SurvivalConfig& config) {
+  if (o.selection == "both") return {"embodied", "centralized"};
+  if (!o.selection.empty()) return {o.selection};
+  return {config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized"};
+}
+
+// survival's and transfer's replay (--record*), settled and checked against the resolved `config` and the
+// --out folder, creating nothing: the flags' combination (check_replay_request), then the file
+// (check_replay_file). Throws ConfigError or InputError naming the flag and what was expected. Other programs:
+// nothing to check.
+inline void check_replay_options(const std::string& program, const CommandLine& cli, ProgramOptions& o,
+                                 const SurvivalConfig& config) {
+  if (program != "survival" && program != "transfer") return;
+  ReplayRequest& r = o.record;
+  r.flags_given = cli.given_in_order("--record");
+  if (program == "survival") {
+    check_replay_request(r, config, ReplayProgram::survival, survival_selections(o, config));
+  } else {
+    r.shaping = o.record_shaping == "on";
+    check_replay_request(r, config, ReplayProgram::transfer, {}, o.trials);
+  }
+  if (r.enabled()) check_replay_file(r.file, cli.out(), cli.existing_output());
+}
+
 // Declares `program`'s options on `cli`, bound to `o`.
 inline void define_program(const std::string& program, CommandLine& cli, ProgramOptions& o) {
   if (program == "survival") {
@@ -80,6 +148,7 @@ inline void define_program(const std::string& program, CommandLine& cli, Program
     cli.add_model_flags({"--generations", "--runs", "--threads", "--seed", "--agents", "--save-every"});
     cli.add_out();
     cli.add_quiet("no progress line");
+    detail::define_replay_options(program, cli, o);
   } else if (program == "transfer") {
     cli.add_config();
     cli.add_integer("--phase1", o.phase1, 1, 1000000, "N", "generations with 4 robots in the large arena");
@@ -89,6 +158,7 @@ inline void define_program(const std::string& program, CommandLine& cli, Program
     cli.add_model_flags({"--runs", "--threads", "--seed", "--agents"});
     cli.add_out();
     cli.add_quiet();
+    detail::define_replay_options(program, cli, o);
   } else if (program == "analyze") {
     cli.add_positional("FOLDER", o.folder, "the --out folder of a survival run", "a folder name");
   } else if (program == "scene") {

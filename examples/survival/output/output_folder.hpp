@@ -48,7 +48,8 @@ inline bool is_known_output(const std::filesystem::directory_entry& entry, int d
   if (is_temporary_name(name) && !folder) return true;
   if (depth == 0) {
     if (folder) return name == "populations" || name == "analysis" || name == "figures";
-    return std::find(files.begin(), files.end(), name) != files.end();
+    return std::find(files.begin(), files.end(), name) != files.end() || ends_with(name, ".replay") ||
+           ends_with(name, ".replay.gz");  // a --record file written into the folder
   }
   if (folder) return false;
   if (parent == "populations") return ends_with(name, ".json");

@@ -43,6 +43,7 @@ Parsed parse(const std::string& program, std::vector<std::string> args) {
       return p;
     }
     p.config = cli.resolve();
+    check_replay_options(program, cli, p.options, p.config);
     p.out = cli.out().string();
     p.quiet = cli.quiet();
     p.force = cli.existing_output() == ExistingOutput::replace;
