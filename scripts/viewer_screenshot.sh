@@ -10,6 +10,6 @@ cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$root/build" --target survival -j "$(nproc 2>/dev/null || echo 2)"
 out="$root/out/viewer_screenshot"
 mkdir -p "$out"
-"$root/build/examples/survival" --generations "${GENERATIONS:-100}" --seed 1 --quiet --out "$out" \
+"$root/build/examples/survival" --generations "${GENERATIONS:-100}" --seed 1 --quiet --out "$out" --force \
   --record "$out/run.replay"
 node "$root/tests/viewer/screenshot.mjs" "$out/run.replay" "$root/docs/images/viewer.png" ${FRAME:+"$FRAME"}

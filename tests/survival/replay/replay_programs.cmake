@@ -57,16 +57,16 @@ function(embevo_add_replay_program_tests)
   set(bad "${dir}/bad")
   add_test(NAME survival_record_rejects_a_flag_without_record
     COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
-      "-DARGS=--record-agent|1|--out|${bad}" "-DEXPECT_IN_STDERR=--record-agent: needs --record FILE"
+      "-DARGS=--record-agent|1|--out|${bad}" "-DEXPECT_IN_STDERR=--record-agent: expected --record FILE with it"
       "-DNOT_CREATED=${bad}" -P ${script})
   add_test(NAME survival_record_rejects_an_agent_that_does_not_exist
     COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:survival>"
       "-DARGS=--agents|3|--record|${bad}/r.replay|--record-generation|1|--record-agent|3|--out|${bad}"
-      "-DEXPECT_IN_STDERR=--record-agent: agent 3 does not exist" "-DNOT_CREATED=${bad}" -P ${script})
+      "-DEXPECT_IN_STDERR=--record-agent: expected an agent in|agent 3 does not exist" "-DNOT_CREATED=${bad}" -P ${script})
   add_test(NAME transfer_record_rejects_a_trial_that_does_not_exist
     COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=$<TARGET_FILE:transfer>"
       "-DARGS=--trials|2|--record|${bad}/r.replay|--record-trial|2|--out|${bad}"
-      "-DEXPECT_IN_STDERR=--record-trial: trial 2 does not exist" "-DNOT_CREATED=${bad}" -P ${script})
+      "-DEXPECT_IN_STDERR=--record-trial: expected a trial in|trial 2 does not exist" "-DNOT_CREATED=${bad}" -P ${script})
   set_tests_properties(survival_record_rejects_a_flag_without_record
     survival_record_rejects_an_agent_that_does_not_exist transfer_record_rejects_a_trial_that_does_not_exist
     PROPERTIES RESOURCE_LOCK replay_record_bad LABELS replay)
