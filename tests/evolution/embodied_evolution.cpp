@@ -795,3 +795,80 @@ TEST_CASE("set_population replaces the initial genotypes robot-major and restart
   evo.run_step();
   CHECK_THROWS_WITH(evo.set_population(given), Catch::Contains("before the first step"));
 }
+
+TEST_CASE("what the world reports is checked in every build, before anything changes") {
+  // A world reporting its own robot, an index past the robots, an idle robot or a NaN energy change: one
+  // std::logic_error naming the robot and the value, and the scheduler's counters and energies untouched.
+  struct Bad {
+    const char* what;
+    int partner;
+    double delta;
+  };
+  for (const Bad bad : {Bad{"mate with itself", 0, -1.0}, Bad{"expected -1 or a robot index", 2, -1.0},
+                        Bad{"expected -1 or a robot index", -2, -1.0}, Bad{"NaN energy_delta", -1, std::nan("")}}) {
+    INFO(bad.what);
+    mock::World world(2);
+    world.script = [&](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
+      if (step == 3 && robot == 0) {
+        out.mating_partner = bad.partner;
+        out.energy_delta = bad.delta;
+      }
+    };
+    Evo<> evo(world, small_layout(), small_config(), 5);
+    evo.run_step();
+    evo.run_step();
+    const auto steps = evo.agent_steps();
+    CHECK_THROWS_WITH(evo.run_step(), Catch::Contains("robot 0") && Catch::Contains(bad.what));
+    CHECK(evo.agent_steps() == steps);
+  }
+  SECTION("a mating with an idle robot (centralized selection: robot 1 waits, its agents all done)") {
+    mock::World world(2);
+    auto c = small_config();
+    c.selection = SelectionScheme::centralized;
+    world.script = [&](long, int robot, const mock::World::Slot& slot, StepOutcome& out) {
+      if (robot == 1) out.energy_delta = -1000.0;  // robot 1's agents die at once: it idles until robot 0 is done
+      if (robot == 0 && slot.agent != nullptr && world.steps() > 6) out.mating_partner = 1;
+    };
+    Evo<> evo(world, small_layout(), c, 5);
+    for (int t = 0; t < 6; ++t) evo.run_step();
+    CHECK_THROWS_WITH(evo.run_step(), Catch::Contains("mating_partner 1") && Catch::Contains("idle"));
+  }
+}
+
+TEST_CASE("set_population refuses a gene outside its segment's bounds, naming it") {
+  GenotypeLayout layout;
+  layout.add("w", 2, embevo::UniformInit{0.0, 1.0});
+  layout.add("alpha", 1, embevo::UniformInit{0.0, 0.3}, embevo::Bounds{0.0, 1.0 / 3.0});
+  mock::World world(1);
+  auto c = small_config();
+  Evo<> evo(world, layout, c, 5);
+  std::vector<Genotype> given(3, Genotype{5.0, -5.0, 0.2});  // w unbounded, alpha inside [0, 1/3]
+  CHECK_NOTHROW(evo.set_population(given));
+  given[2][2] = 0.5;
+  CHECK_THROWS_WITH(evo.set_population(given),
+                    Catch::Contains("genotype 2, gene 2 (segment 'alpha') is 0.5, outside its bounds [0, "));
+  given[2][2] = std::nan("");
+  CHECK_THROWS_WITH(evo.set_population(given), Catch::Contains("segment 'alpha'") && Catch::Contains("nan"));
+  CHECK(evo.subpopulation(0)[2] == Genotype{5.0, -5.0, 0.2});  // a refused population changes nothing
+}
+
+namespace {
+// An agent that cannot be moved: the scheduler keeps its agents in a std::vector, so the concept refuses it.
+struct PinnedAgent {
+  PinnedAgent() = default;
+  PinnedAgent(const PinnedAgent&) = delete;
+  PinnedAgent(PinnedAgent&&) = delete;
+};
+struct PinnedWorld {
+  using Agent = PinnedAgent;
+  [[nodiscard]] int num_robots() const { return 1; }
+  Agent make_agent() { return {}; }
+  void begin_lifetime(Agent&, const Genotype&) {}
+  void step(std::span<embevo::RobotSlot<Agent>>) {}
+};
+}  // namespace
+
+TEST_CASE("the EmbodiedWorld concept requires a movable Agent") {
+  STATIC_REQUIRE(embevo::EmbodiedWorld<mock::World>);
+  STATIC_REQUIRE_FALSE(embevo::EmbodiedWorld<PinnedWorld>);
+}

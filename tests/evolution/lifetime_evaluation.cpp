@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <span>
 #include <stdexcept>
 #include <vector>
@@ -75,4 +76,23 @@ TEST_CASE("evaluate_lifetime: an empty genotype leaves its robot idle; bad input
   CHECK_THROWS_AS(embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes),
                                             embevo::LifetimeConfig{5, 600.0, 500.0}),
                   std::invalid_argument);
+}
+
+TEST_CASE("evaluate_lifetime: a bad report of the world is one std::logic_error (world.hpp's check)") {
+  // Robot 1 dies in step 1; in step 2 robot 0 reports a mating with it (idle now), or a NaN, or itself.
+  for (const int partner : {1, -1, 0}) {
+    mock::World world(2);
+    world.script = [&](long step, int robot, const mock::World::Slot&, embevo::StepOutcome& o) {
+      if (robot == 1 && step == 1) o.energy_delta = -1000.0;
+      if (robot == 0 && step == 2) {
+        o.mating_partner = partner;
+        if (partner == -1) o.energy_delta = std::nan("");
+      }
+    };
+    const std::vector<embevo::Genotype> genotypes{{0.0}, {0.0}};
+    const char* expected = partner == 1 ? "that robot is idle" : partner == -1 ? "NaN" : "mate with itself";
+    CHECK_THROWS_WITH(embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes),
+                                                embevo::LifetimeConfig{4, 400.0, 500.0}),
+                      Catch::Contains("evaluate_lifetime") && Catch::Contains("robot 0") && Catch::Contains(expected));
+  }
 }

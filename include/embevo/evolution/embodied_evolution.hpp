@@ -172,14 +172,8 @@ class EmbodiedEvolution {
                                   std::to_string(genotypes_.size()) + " genotypes (got " +
                                   std::to_string(population.size()) + ")");
     }
-    for (std::size_t i = 0; i < population.size(); ++i) {
-      if (static_cast<int>(population[i].size()) != layout_.size()) {
-        throw std::invalid_argument("EmbodiedEvolution::set_population: genotype " + std::to_string(i) + " has " +
-                                    std::to_string(population[i].size()) + " genes, the layout " +
-                                    std::to_string(layout_.size()));
-      }
-      genotypes_[i] = population[i];
-    }
+    for (std::size_t i = 0; i < population.size(); ++i) check_genes(i, population[i]);
+    std::copy(population.begin(), population.end(), genotypes_.begin());
     for (int r = 0; r < num_robots_; ++r) start_generation(r);
   }
 
@@ -214,6 +208,10 @@ class EmbodiedEvolution {
     }
     world_->step(std::span<Slot>(slots_));
     ++world_steps_;
+    // What the world reported, checked in every build before anything changes (world.hpp).
+    for (std::size_t r = 0; r < slots_.size(); ++r) {
+      if (slots_[r].agent != nullptr) check_step_outcome(std::span<const Slot>(slots_), r, "EmbodiedEvolution");
+    }
 
     // UpdateEnergy, reproduction and death. No genotype changes here, so every G_rec read below is the
     // genotype that controlled the partner robot during this step.
@@ -223,8 +221,6 @@ class EmbodiedEvolution {
       RobotState& rs = robot(r);
       const std::size_t i = flat(r, rs.current);
       const StepOutcome& out = slot.outcome;
-      assert(std::isfinite(out.energy_delta));
-      assert(out.mating_partner >= -1 && out.mating_partner < num_robots_ && out.mating_partner != r);
 
       ++agent_steps_;
       AgentStats& st = stats_[i];
@@ -236,14 +232,11 @@ class EmbodiedEvolution {
       energy = updated_energy(energy, out.energy_delta, e_max);  // Algorithm 2 line 13
 
       if (out.mating_partner >= 0) {  // ExistGen(G_rec), Algorithm 1 line 13
-        const Genotype* received = slots_[static_cast<std::size_t>(out.mating_partner)].genotype;
-        assert(received != nullptr && "a world reported a mating with an idle robot");
-        if (received != nullptr) {
-          ++st.matings;
-          if (reproduction_(energy, e_max, rs.rng)) {  // ReprodCond(), line 13
-            ++st.reproductive_matings;
-            if (config_.selection == SelectionScheme::embodied) append_offspring(r, genotypes_[i], *received);
-          }
+        const Genotype& received = *slots_[static_cast<std::size_t>(out.mating_partner)].genotype;  // checked
+        ++st.matings;
+        if (reproduction_(energy, e_max, rs.rng)) {  // ReprodCond(), line 13
+          ++st.reproductive_matings;
+          if (config_.selection == SelectionScheme::embodied) append_offspring(r, genotypes_[i], received);
         }
       }
 
@@ -331,6 +324,26 @@ class EmbodiedEvolution {
   [[nodiscard]] const Reproduction& reproduction() const noexcept { return reproduction_; }
 
  private:
+  // Genotype i of set_population: the layout's size, every gene inside its segment's bounds (not NaN).
+  void check_genes(std::size_t i, const Genotype& g) const {
+    if (static_cast<int>(g.size()) != layout_.size()) {
+      throw std::invalid_argument("EmbodiedEvolution::set_population: genotype " + std::to_string(i) + " has " +
+                                  std::to_string(g.size()) + " genes, the layout " + std::to_string(layout_.size()));
+    }
+    if (layout_.within_bounds(g)) return;
+    for (const Segment& seg : layout_.segments()) {
+      for (int k = 0; k < seg.size; ++k) {
+        const double x = g[static_cast<std::size_t>(seg.offset + k)];
+        if (seg.bounds.contains(x)) continue;
+        throw std::invalid_argument("EmbodiedEvolution::set_population: genotype " + std::to_string(i) + ", gene " +
+                                    std::to_string(seg.offset + k) + " (segment '" + seg.name + "') is " +
+                                    detail::format_double(x) + ", outside its bounds [" +
+                                    detail::format_double(seg.bounds.lower) + ", " +
+                                    detail::format_double(seg.bounds.upper) + "]");
+      }
+    }
+  }
+
   struct AgentStats {
     int matings = 0;
     int reproductive_matings = 0;

@@ -85,6 +85,9 @@ std::vector<LifetimeRecord> evaluate_lifetime(World& world, std::span<const Geno
     }
     world.step(std::span<RobotSlot<Agent>>(slots));
     for (std::size_t r = 0; r < n; ++r) {
+      if (alive[r] != 0) check_step_outcome(std::span<const RobotSlot<Agent>>(slots), r, "evaluate_lifetime");
+    }
+    for (std::size_t r = 0; r < n; ++r) {
       if (alive[r] == 0) continue;
       const StepOutcome& o = slots[r].outcome;
       energy[r] = updated_energy(energy[r], o.energy_delta, config.max_energy);  // Algorithm 2 line 13

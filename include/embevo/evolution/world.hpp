@@ -12,8 +12,12 @@
 
 #include <embevo/evolution/genotype.hpp>
 
+#include <cmath>
 #include <concepts>
+#include <cstddef>
 #include <span>
+#include <stdexcept>
+#include <string>
 
 namespace embevo {
 
@@ -48,6 +52,26 @@ struct RobotSlot {
 // Algorithm 1 lines 16-17: an agent whose energy fell below 0 dies.
 [[nodiscard]] constexpr bool energy_depleted(double energy) noexcept { return energy < 0.0; }
 
+// What a world reported for robot r, which an agent controlled in that step: the scheduler and
+// evaluate_lifetime check it in every build, before they change anything. The energy change must not be NaN
+// (NaN would make the agent immortal; an infinite change caps its energy or kills it); the mating partner is -1
+// or another robot that an agent controlled in the same step (a self-mating would count as reproductive against
+// Section 3.3's rule; an index past the robots would read past the slots). Throws std::logic_error naming
+// `caller`, the robot and the value.
+template <class Agent>
+void check_step_outcome(std::span<const RobotSlot<Agent>> slots, std::size_t r, const char* caller) {
+  const StepOutcome& out = slots[r].outcome;
+  const auto where = [&] { return std::string(caller) + ": the world's step reported for robot " + std::to_string(r) + " "; };
+  if (std::isnan(out.energy_delta)) throw std::logic_error(where() + "a NaN energy_delta");
+  const int p = out.mating_partner;
+  if (p == -1) return;
+  const char* why = p == static_cast<int>(r)                           ? "a robot cannot mate with itself"
+                    : p < 0 || static_cast<std::size_t>(p) >= slots.size() ? "expected -1 or a robot index"
+                    : slots[static_cast<std::size_t>(p)].agent == nullptr   ? "that robot is idle"
+                                                                             : nullptr;
+  if (why != nullptr) throw std::logic_error(where() + "mating_partner " + std::to_string(p) + ": " + why);
+}
+
 // A world that N_sub robots act in, each under the virtual agent the scheduler assigns to it.
 //  - Agent: the per-virtual-agent controller state (learners, selector, cooldowns...). The scheduler allocates
 //    N_sub x N_va of them once, with make_agent(), and keeps them for the whole run.
@@ -60,6 +84,7 @@ template <class W>
 concept EmbodiedWorld = requires(W& w, const W& cw, typename W::Agent& a, const Genotype& g,
                                  std::span<RobotSlot<typename W::Agent>> slots) {
   typename W::Agent;
+  requires std::move_constructible<typename W::Agent>;  // the scheduler keeps its agents in a std::vector
   { cw.num_robots() } -> std::convertible_to<int>;
   { w.make_agent() } -> std::same_as<typename W::Agent>;
   w.begin_lifetime(a, g);
