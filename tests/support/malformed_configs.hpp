@@ -309,14 +309,15 @@ class Generator {
       for (int k = 0; k < n; ++k) t += static_cast<char>(embevo::uniform_int(rng_, 0, 255));
       out.push_back({"garbage", t, Expect::either, {}});
     }
-    // Random edits of the valid text (a byte deleted, duplicated or changed).
+    // Random edits of the valid text (a byte deleted, duplicated or changed to one of JSON's own).
+    static constexpr char kEditBytes[] = "{}[],:\"0123456789.eE-+ntfa\\ ";  // 28 bytes and the final NUL
     for (int i = 0; i < 600; ++i) {
       std::string t = full;
       const auto at = static_cast<std::size_t>(embevo::uniform_int(rng_, 0, static_cast<int>(t.size()) - 1));
       switch (embevo::uniform_int(rng_, 0, 2)) {
         case 0: t.erase(at, 1); break;
         case 1: t.insert(at, 1, t[at]); break;
-        default: t[at] = "{}[],:\"0123456789.eE-+ntfa\\ "[embevo::uniform_int(rng_, 0, 29)]; break;
+        default: t[at] = kEditBytes[embevo::uniform_int(rng_, 0, static_cast<int>(sizeof kEditBytes) - 2)]; break;
       }
       out.push_back({"edited", t, Expect::either, {}});
     }
