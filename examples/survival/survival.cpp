@@ -6,7 +6,10 @@
 #include "survival/experiment/evolution_run.hpp"
 #include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
+#include "survival/experiment/preflight.hpp"
+#include "survival/experiment/program_options.hpp"
 #include "survival/output/atomic_file.hpp"
+#include "survival/output/output_folder.hpp"
 #include "survival/replay/evolution_replay.hpp"
 #include "survival/replay/replay_format.hpp"
 #include "survival/replay/replay_request.hpp"
@@ -22,31 +25,13 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 #include <utility>
+#include <vector>
 
 namespace {
-
-constexpr const char* kUsage = R"(usage: survival [options]
-  --selection S     embodied (default), centralized or both
-  --config FILE     JSON merged over the paper's settings (docs/CONFIG.md)
-  --generations N   generations per run (paper: 400)
-  --runs N          independent runs (paper: 20), seeds derived from --seed
-  --threads T       runs in parallel (outputs do not depend on T)
-  --seed S          master seed (default 1)
-  --agents N        virtual agents per robot (paper: 20)
-  --save-every K    save populations every K generations (default 50; 0: only the figures' and the last)
-  --out DIR         output folder (default out)
-  --quiet           no progress line
-  --record FILE     also write a replay of one stretch of one run, for the viewer (docs/OUTPUTS.md); the
-                    stretch: the last 1200 steps, or
-    --record-last N              the last N world steps of the run
-    --record-generation G        generation G (1-based) of robot --record-robot R (default 0), or of it only
-    --record-time-sharing K      ... its K-th time-sharing (1-based), or
-    --record-agent N             ... the lifetime of its agent N
-    --record-run K               of run K (default 0)
-    --record-selection S         of scheme S (default: the first of --selection)
-)";
 
 nlohmann::ordered_json final_figures(const survival::RunResult& r) {
   nlohmann::ordered_json j;
@@ -68,34 +53,27 @@ nlohmann::ordered_json final_figures(const survival::RunResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    survival::SurvivalConfig config;
-    survival::ReplayRequest record;
-    const auto options =
-        survival::parse_command_line(argc, argv, config, kUsage, [&](const std::string& flag, auto&& value) {
-          return survival::parse_replay_flag(flag, value, record, survival::ReplayProgram::survival);
-        });
-    survival::check_replay_request(record, config, survival::ReplayProgram::survival, options.selections);
-    auto jobs = survival::make_jobs(config, options.selections);
-    // Validate the whole configuration before any output is written or long work starts: a world, the
-    // scheduler (its own checks, make_agent and begin_lifetime) for each selection scheme.
+  return survival::run_program("survival", [&](survival::ProgramState& state) {
+    survival::ProgramOptions o;
+    survival::CommandLine cli("survival", survival::program_description("survival"));
+    survival::define_program("survival", cli, o);
+    if (!cli.parse(argc, argv)) return 0;
+    survival::SurvivalConfig config = cli.resolve();
+    // The schemes to run: --selection when given, else the config's own.
+    const std::vector<std::string> selections = survival::survival_selections(o, config);
+    auto jobs = survival::make_jobs(config, selections);
+    // Everything that can fail is checked before any output is written or long work starts: each scheme's
+    // configuration whole, then a world and the scheduler built from it; the replay asked for (its flags, its
+    // file, its recorder); then the output folder.
     for (const auto& job : jobs) {
       if (job.run != 0) continue;
-      const auto layout = survival::paper_genotype_layout(job.config.genotype);
-      survival::SurvivalWorld world(job.config, layout, 0);
-      embevo::EmbodiedEvolution<survival::SurvivalWorld> probe(world, layout, job.config.evolution, 0);
+      cli.check(job.config);
+      survival::check_runnable(job.config);
     }
-    const std::filesystem::path out(options.out);
-    std::error_code error;
-    std::filesystem::create_directories(out, error);
-    if (error) throw survival::OutputError(out.string() + ": cannot create the output folder");
-    // run.threads does not change any result, so config.json records the default (summary.json has the count):
-    // the same run gives the same config.json whatever --threads is.
-    survival::SurvivalConfig written = jobs.front().config;
-    written.run.threads = survival::RunConfig{}.threads;
-    survival::write_file_atomically(out / "config.json", survival::config_json(written));
-
-    // The recorded run, if any: its job carries the replay.
+    survival::check_replay_options("survival", cli, o, config);
+    const survival::ReplayRequest& record = o.record;
+    // The recorded run, if any: its job carries the replay (built here, so that a recorder the run cannot use
+    // fails before any output).
     std::optional<survival::EvolutionReplay> replay;
     survival::RunJob* recorded = nullptr;
     if (record.enabled()) {
@@ -103,17 +81,31 @@ int main(int argc, char** argv) {
         const bool embodied = job.config.evolution.selection == embevo::SelectionScheme::embodied;
         if (job.run == record.run && (embodied ? "embodied" : "centralized") == record.selection) recorded = &job;
       }
+      if (recorded == nullptr) throw std::logic_error("survival: the recorded run is not among the jobs");
       replay.emplace(record, recorded->config);
       recorded->replay = &*replay;
-      const auto folder = std::filesystem::path(record.file).parent_path();
-      if (!folder.empty()) std::filesystem::create_directories(folder, error);
-      if (error) throw survival::OutputError(folder.string() + ": cannot create the replay's folder");
     }
+    const survival::OutputFolder out = survival::OutputFolder::open(cli.out(), cli.existing_output());
+    state.started = true;
+    if (record.enabled()) {
+      const auto folder = std::filesystem::path(record.file).parent_path();
+      std::error_code error;
+      if (!folder.empty()) std::filesystem::create_directories(folder, error);
+      if (error) {
+        throw survival::OutputError(survival::printable(folder.string(), 300) + ": cannot create the replay's folder (" +
+                                    error.message() + ")");
+      }
+    }
+    // run.threads does not change any result, so config.json records the default (summary.json has the count):
+    // the same run gives the same config.json whatever --threads is.
+    survival::SurvivalConfig written = jobs.front().config;
+    written.run.threads = survival::RunConfig{}.threads;
+    survival::write_file_atomically(out / "config.json", survival::config_json(written));
 
     const embevo::GenotypeLayout layout = survival::paper_genotype_layout(config.genotype);
     const auto start = std::chrono::steady_clock::now();
-    const auto results = survival::run_jobs(jobs, config.run.threads, options.quiet, [&](const survival::RunResult& r) {
-      survival::write_populations(out, r, layout);
+    const auto results = survival::run_jobs(jobs, config.run.threads, cli.quiet(), [&](const survival::RunResult& r) {
+      survival::write_populations(out.path(), r, layout);
     });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -132,7 +124,7 @@ int main(int argc, char** argv) {
 
     nlohmann::ordered_json summary;
     summary["program"] = "survival";
-    summary["selections"] = options.selections;
+    summary["selections"] = selections;
     summary["master_seed"] = config.run.seed;
     summary["threads"] = config.run.threads;
     summary["wall_seconds"] = wall;
@@ -155,8 +147,9 @@ int main(int argc, char** argv) {
     if (replay) {
       const survival::ReplayRecorder& recorder = replay->recorder();
       if (recorder.frames() == 0) {
-        throw survival::OutputError(record.file + ": the stretch to record never ran (no replay written; the other "
-                                    "outputs are in " + out.string() + ")");
+        throw survival::OutputError(survival::printable(record.file, 300) +
+                                    ": the stretch to record never ran (no replay written; the other outputs are in " +
+                                    survival::printable(out.path().string(), 300) + ")");
       }
       survival::SurvivalConfig replay_config = recorded->config;
       replay_config.run.threads = survival::RunConfig{}.threads;  // as config.json: the same file whatever --threads
@@ -169,14 +162,12 @@ int main(int argc, char** argv) {
       const std::string bytes = survival::encode_replay(recorder.finish(std::move(info)));
       survival::write_file_atomically(record.file, bytes);
       std::fprintf(stderr, "survival: replay of %zu frames (%.2f MB) written to %s\n", recorder.frames(),
-                   static_cast<double>(bytes.size()) / 1e6, record.file.c_str());
+                   static_cast<double>(bytes.size()) / 1e6, survival::printable(record.file, 300).c_str());
     }
     std::fprintf(stderr, "survival: %zu run(s), %lld agent-steps in %.1f s (%.2f M agent-steps/s); outputs in %s\n",
                  results.size(), static_cast<long long>(agent_steps), wall,
-                 wall > 0 ? static_cast<double>(agent_steps) / wall / 1e6 : 0.0, out.string().c_str());
+                 wall > 0 ? static_cast<double>(agent_steps) / wall / 1e6 : 0.0,
+                 survival::printable(out.path().string(), 300).c_str());
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "survival: error: %s\n", e.what());
-    return 2;
-  }
+  });
 }

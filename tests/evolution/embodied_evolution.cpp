@@ -849,11 +849,11 @@ TEST_CASE("the world's reports are checked in every build: no self-mating, no pa
   CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
                if (step == 2 && robot == 0) out.mating_partner = 0;
              }),
-             Catch::Contains("robot 0") && Catch::Contains("mating_partner 0") && Catch::Contains("itself"));
+             Catch::Contains("robot 0") && Catch::Contains("mating_partner 0") && Catch::Contains("cannot mate with itself"));
   CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
                if (step == 2 && robot == 0) out.mating_partner = 3;  // 3 robots: 0..2
              }),
-             Catch::Contains("mating_partner 3") && Catch::Contains("0..2"));
+             Catch::Contains("mating_partner 3") && Catch::Contains("expected -1 or a robot index (0..2)"));
   CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
                if (step == 2 && robot == 0) out.mating_partner = -2;
              }),
@@ -894,7 +894,7 @@ TEST_CASE("a mating with an idle robot is an error of the world (centralized sel
   Evo<> evo(world, small_layout(), c, 4);
   for (int t = 0; t < 4; ++t) evo.run_step();  // robot 1's three agents died in steps 1-3
   REQUIRE(evo.controlling_agent(1) == -1);
-  CHECK_THROWS_WITH(evo.run_step(), Catch::Contains("mating_partner 1") && Catch::Contains("idle robot"));
+  CHECK_THROWS_WITH(evo.run_step(), Catch::Contains("mating_partner 1") && Catch::Contains("that robot is idle"));
 }
 
 TEST_CASE("make_agent and begin_lifetime get the agent's id; begin_generation marks each robot's generations") {
@@ -952,4 +952,25 @@ TEST_CASE("run() returns the evolved population: final_population(), robot-major
     CHECK(std::equal(sub.begin(), sub.end(), result.subpopulation(r).begin()));
     CHECK(std::equal(sub.begin(), sub.end(), evo.final_population().begin() + 3 * r));
   }
+}
+
+namespace {
+// An agent that cannot be moved: the scheduler keeps its agents in a std::vector, so the concept refuses it.
+struct PinnedAgent {
+  PinnedAgent() = default;
+  PinnedAgent(const PinnedAgent&) = delete;
+  PinnedAgent(PinnedAgent&&) = delete;
+};
+struct PinnedWorld {
+  using Agent = PinnedAgent;
+  [[nodiscard]] int num_robots() const { return 1; }
+  Agent make_agent(embevo::AgentId) { return {}; }
+  void begin_lifetime(Agent&, const Genotype&, embevo::AgentId) {}
+  void step(std::span<embevo::RobotSlot<Agent>>) {}
+};
+}  // namespace
+
+TEST_CASE("the EmbodiedWorld concept requires a movable Agent") {
+  STATIC_REQUIRE(embevo::EmbodiedWorld<mock::World>);
+  STATIC_REQUIRE_FALSE(embevo::EmbodiedWorld<PinnedWorld>);
 }

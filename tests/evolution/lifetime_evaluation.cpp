@@ -129,3 +129,22 @@ TEST_CASE("evaluate_lifetime: a NaN energy change or a partner that is not anoth
           if (robot == 1) o.mating_partner = 0;
         }).empty());  // a valid mating
 }
+
+TEST_CASE("evaluate_lifetime: a bad report of the world is one std::logic_error (world.hpp's check)") {
+  // Robot 1 dies in step 1; in step 2 robot 0 reports a mating with it (idle now), or a NaN, or itself.
+  for (const int partner : {1, -1, 0}) {
+    mock::World world(2);
+    world.script = [&](long step, int robot, const mock::World::Slot&, embevo::StepOutcome& o) {
+      if (robot == 1 && step == 1) o.energy_delta = -1000.0;
+      if (robot == 0 && step == 2) {
+        o.mating_partner = partner;
+        if (partner == -1) o.energy_delta = std::nan("");
+      }
+    };
+    const std::vector<embevo::Genotype> genotypes{{0.0}, {0.0}};
+    const char* expected = partner == 1 ? "that robot is idle" : partner == -1 ? "NaN" : "mate with itself";
+    CHECK_THROWS_WITH(embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes),
+                                                embevo::LifetimeConfig{4, 400.0, 500.0}),
+                      Catch::Contains("evaluate_lifetime") && Catch::Contains("robot 0") && Catch::Contains(expected));
+  }
+}

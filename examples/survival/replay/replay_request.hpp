@@ -6,19 +6,27 @@
 //                                                     its K-th time-sharing, or only its agent N's lifetime
 //   transfer:  --record FILE [--record-run K] [--record-trial T] [--record-shaping on|off]
 //                                                     one test lifetime of Section 5's phase 3
-// The flags are read through parse_command_line's `extra` hook (parse_replay_flag), then checked against the
-// resolved configuration (check_replay_request). Errors are ConfigError naming the flag.
+// The flags are CLI11 options (experiment/program_options.hpp, define_program: each value typed and
+// range-checked as it is parsed); check_replay_request() then checks their combination against the resolved
+// configuration and check_replay_file() the file, both before anything is written. Errors are ConfigError or
+// InputError, one line naming the flag and what was expected.
 #pragma once
 
 #include "survival/config/config_binder.hpp"
 #include "survival/config/survival_config.hpp"
+#include "survival/input/read_file.hpp"
+#include "survival/input/text.hpp"
+#include "survival/output/output_folder.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <cerrno>
-#include <cstdint>
-#include <cstdlib>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iterator>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace survival {
@@ -43,23 +51,12 @@ struct ReplayRequest {
   ReplayStretch stretch;       // survival
   int trial = 0;               // transfer: the test lifetime's trial, 0-based
   bool shaping = true;         // transfer: the test with (or without) the evolved shaping rewards
-  std::vector<std::string> flags_given;  // every --record* flag seen, for the checks
+  std::vector<std::string> flags_given;  // every --record* flag given, in the command line's order, for the checks
 
   [[nodiscard]] bool enabled() const noexcept { return !file.empty(); }
 };
 
 namespace detail {
-
-inline long long replay_integer(const std::string& flag, const std::string& text, long long lo, long long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
-    throw ConfigError(flag + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                      "], got \"" + text + "\"");
-  }
-  return v;
-}
 
 inline bool given(const ReplayRequest& r, const std::string& flag) {
   for (const auto& f : r.flags_given) {
@@ -68,67 +65,34 @@ inline bool given(const ReplayRequest& r, const std::string& flag) {
   return false;
 }
 
-}  // namespace detail
-
-// Consumes one --record* flag of `program` (value() reads its value); returns false for any other flag.
-// Throws ConfigError for a malformed value or a flag the program does not have.
-template <class Value>
-bool parse_replay_flag(const std::string& flag, Value&& value, ReplayRequest& r, ReplayProgram program) {
-  if (flag.rfind("--record", 0) != 0) return false;
-  const bool survival = program == ReplayProgram::survival;
-  constexpr long long big = 1000000000;
-  if (flag == "--record") {
-    r.file = value();
-    if (r.file.empty()) throw ConfigError("--record: expected a file name");
-  } else if (flag == "--record-run") {
-    r.run = static_cast<int>(detail::replay_integer(flag, value(), 0, big));
-  } else if (survival && flag == "--record-selection") {
-    r.selection = value();
-    if (r.selection != "embodied" && r.selection != "centralized") {
-      throw ConfigError("--record-selection: expected embodied or centralized, got \"" + r.selection + "\"");
-    }
-  } else if (survival && flag == "--record-last") {
-    r.stretch.steps = detail::replay_integer(flag, value(), 1, big);
-  } else if (survival && flag == "--record-generation") {
-    r.stretch.generation = static_cast<int>(detail::replay_integer(flag, value(), 1, big));
-  } else if (survival && flag == "--record-robot") {
-    r.stretch.robot = static_cast<int>(detail::replay_integer(flag, value(), 0, big));
-  } else if (survival && flag == "--record-time-sharing") {
-    r.stretch.time_sharing = static_cast<int>(detail::replay_integer(flag, value(), 1, big));
-  } else if (survival && flag == "--record-agent") {
-    r.stretch.agent = static_cast<int>(detail::replay_integer(flag, value(), 0, big));
-  } else if (!survival && flag == "--record-trial") {
-    r.trial = static_cast<int>(detail::replay_integer(flag, value(), 0, big));
-  } else if (!survival && flag == "--record-shaping") {
-    const std::string v = value();
-    if (v != "on" && v != "off") throw ConfigError("--record-shaping: expected on or off, got \"" + v + "\"");
-    r.shaping = v == "on";
-  } else {
-    throw ConfigError("unknown option \"" + flag + "\" (see --help)");
-  }
-  r.flags_given.push_back(flag);
-  return true;
+// "FLAG: expected WHAT in [0, count - 1] (count WHATs, numbered from 0; why), got V (it does not exist)".
+[[noreturn]] inline void no_such(const std::string& flag, const std::string& what, long long value, long long count,
+                                 const std::string& why) {
+  throw ConfigError(flag, "expected " + what + " in [0, " + std::to_string(count - 1) + "] (" + why + "), got " +
+                              std::to_string(value) + ": " + what.substr(what.find(' ') + 1) + " " +
+                              std::to_string(value) + " does not exist");
 }
 
-// Settles the stretch from the flags given and checks it against the resolved configuration: `runs` runs,
-// `selections` the schemes the program runs (survival), `trials` the test lifetimes per condition (transfer).
-// Throws ConfigError naming the flag.
+}  // namespace detail
+
+// Settles the stretch from the flags given and checks it against the resolved configuration: `selections` the
+// schemes the program runs (survival), `trials` the test lifetimes per condition (transfer). Throws ConfigError
+// naming the flag and what was expected.
 inline void check_replay_request(ReplayRequest& r, const SurvivalConfig& config, ReplayProgram program,
                                  const std::vector<std::string>& selections = {}, int trials = 0) {
   using detail::given;
   if (!r.enabled()) {
-    if (!r.flags_given.empty()) throw ConfigError(r.flags_given.front() + ": needs --record FILE");
+    if (!r.flags_given.empty()) {
+      throw ConfigError(r.flags_given.front(),
+                        "expected --record FILE with it (it only says what a replay records), got no --record");
+    }
     return;
   }
   const int runs = config.run.runs;
-  if (r.run >= runs) {
-    throw ConfigError("--record-run: run " + std::to_string(r.run) + " does not exist (" + std::to_string(runs) +
-                      " run(s))");
-  }
+  if (r.run >= runs) detail::no_such("--record-run", "a run", r.run, runs, "run.runs is " + std::to_string(runs));
   if (program == ReplayProgram::transfer) {
     if (r.trial >= trials) {
-      throw ConfigError("--record-trial: trial " + std::to_string(r.trial) + " does not exist (" +
-                        std::to_string(trials) + " trial(s))");
+      detail::no_such("--record-trial", "a trial", r.trial, trials, "--trials is " + std::to_string(trials));
     }
     return;
   }
@@ -136,19 +100,28 @@ inline void check_replay_request(ReplayRequest& r, const SurvivalConfig& config,
     r.selection = selections.empty() ? std::string("embodied") : selections.front();
   } else {
     bool runs_it = false;
-    for (const auto& s : selections) runs_it = runs_it || s == r.selection;
-    if (!runs_it) throw ConfigError("--record-selection: " + r.selection + " is not among the --selection schemes run");
+    std::string run_schemes;
+    for (const auto& s : selections) {
+      runs_it = runs_it || s == r.selection;
+      run_schemes += (run_schemes.empty() ? "" : " or ") + s;
+    }
+    if (!runs_it) {
+      throw ConfigError("--record-selection", "expected a scheme the program runs (" + run_schemes + "; see --selection), got " +
+                                                  r.selection);
+    }
   }
   ReplayStretch& s = r.stretch;
   const bool generation = given(r, "--record-generation");
   if (generation && given(r, "--record-last")) {
-    throw ConfigError("--record-last: expected either --record-last or --record-generation, not both");
+    throw ConfigError("--record-last", "expected either --record-last or --record-generation, not both");
   }
   for (const char* needs : {"--record-robot", "--record-time-sharing", "--record-agent"}) {
-    if (given(r, needs) && !generation) throw ConfigError(std::string(needs) + ": needs --record-generation G");
+    if (given(r, needs) && !generation) {
+      throw ConfigError(needs, "expected --record-generation G with it (it chooses within a generation), got none");
+    }
   }
   if (given(r, "--record-time-sharing") && given(r, "--record-agent")) {
-    throw ConfigError("--record-agent: expected either --record-time-sharing or --record-agent, not both");
+    throw ConfigError("--record-agent", "expected either --record-time-sharing or --record-agent, not both");
   }
   if (!generation) {
     s.kind = ReplayStretch::Kind::last_steps;
@@ -157,21 +130,70 @@ inline void check_replay_request(ReplayRequest& r, const SurvivalConfig& config,
   s.kind = given(r, "--record-agent") ? ReplayStretch::Kind::lifetime : ReplayStretch::Kind::generation;
   const auto& e = config.evolution;
   if (s.generation > e.generations) {
-    throw ConfigError("--record-generation: generation " + std::to_string(s.generation) + " is after the run's last (" +
-                      std::to_string(e.generations) + ")");
+    throw ConfigError("--record-generation", "expected a generation in [1, " + std::to_string(e.generations) +
+                                                 "] (evolution.generations is " + std::to_string(e.generations) +
+                                                 "), got " + std::to_string(s.generation) +
+                                                 ": it is after the run's last");
   }
   if (s.robot >= config.robots) {
-    throw ConfigError("--record-robot: robot " + std::to_string(s.robot) + " does not exist (" +
-                      std::to_string(config.robots) + " robots, numbered from 0)");
+    detail::no_such("--record-robot", "a robot", s.robot, config.robots, "robots is " + std::to_string(config.robots));
   }
   if (s.agent >= e.num_virtual_agents) {
-    throw ConfigError("--record-agent: agent " + std::to_string(s.agent) + " does not exist (" +
-                      std::to_string(e.num_virtual_agents) + " agents per robot, numbered from 0)");
+    detail::no_such("--record-agent", "an agent", s.agent, e.num_virtual_agents,
+                    "evolution.agents_per_robot is " + std::to_string(e.num_virtual_agents));
   }
   const long long per_generation = static_cast<long long>(e.num_virtual_agents) * e.num_time_sharings;
   if (s.time_sharing > per_generation) {
-    throw ConfigError("--record-time-sharing: a generation has at most N_va x N_ts = " + std::to_string(per_generation) +
-                      " time-sharings, got " + std::to_string(s.time_sharing));
+    throw ConfigError("--record-time-sharing", "expected at most N_va x N_ts = " + std::to_string(per_generation) +
+                                                   " (the time-sharings of a generation), got " +
+                                                   std::to_string(s.time_sharing));
+  }
+}
+
+// Checks, creating nothing, that the replay can be written to `file` at the end of a run whose output folder is
+// `out` (opened with `policy`): not a folder; new, unless --force (ExistingOutput::replace) or inside `out`,
+// which is new or emptied by then; its folder either an existing, writable folder or one that can be created
+// (the deepest existing one is a writable folder). Throws InputError naming --record and what was expected.
+inline void check_replay_file(const std::string& file, const std::filesystem::path& out, ExistingOutput policy) {
+  namespace fs = std::filesystem;
+  const std::string shown = "\"" + printable(file, 300) + "\"";
+  const fs::path path(file);
+  std::error_code error;
+  const auto status = fs::symlink_status(path, error);
+  if (status.type() == fs::file_type::directory) {
+    throw InputError("--record: expected a file name for the replay, got " + shown + ", which is a folder");
+  }
+  const fs::path parent = path.parent_path();
+  const auto inside = [](const fs::path& p, const fs::path& folder) {
+    const fs::path a = fs::absolute(p).lexically_normal();
+    const fs::path b = fs::absolute(folder).lexically_normal();
+    const auto m = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
+    return m.first == b.end() || (std::next(m.first) == b.end() && m.first->empty());
+  };
+  if (fs::absolute(path).lexically_normal() == fs::absolute(out).lexically_normal() ||
+      fs::absolute(path).lexically_normal() == (fs::absolute(out) / "").lexically_normal()) {
+    throw InputError("--record: expected a file for the replay, got " + shown + ", the --out folder itself");
+  }
+  if (status.type() != fs::file_type::not_found && policy == ExistingOutput::refuse && !inside(path, out)) {
+    throw InputError("--record: expected a new file for the replay, but " + shown +
+                     " exists; choose another --record, or add --force to replace it");
+  }
+  if (status.type() != fs::file_type::not_found && status.type() != fs::file_type::regular) {
+    throw InputError("--record: expected a regular file or a new one for the replay, got " + shown);
+  }
+  // The deepest folder of the path that exists must be a folder this program can write into.
+  fs::path existing = parent.empty() ? fs::path(".") : parent;
+  while (!existing.empty() && fs::symlink_status(existing, error).type() == fs::file_type::not_found) {
+    existing = existing.parent_path();
+  }
+  if (existing.empty()) existing = ".";
+  if (!fs::is_directory(existing, error)) {
+    throw InputError("--record: expected a file in a folder, but \"" + printable(existing.string(), 300) +
+                     "\" in its path is not a folder");
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+    throw InputError("--record: expected a folder this program can write into, but \"" +
+                     printable(existing.string(), 300) + "\" is not writable");
   }
 }
 

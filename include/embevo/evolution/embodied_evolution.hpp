@@ -149,8 +149,8 @@ class EmbodiedEvolution {
                                   std::to_string(genotypes_.size()) + " genotypes (got " +
                                   std::to_string(population.size()) + ")");
     }
-    for (std::size_t i = 0; i < population.size(); ++i) check_genotype(population[i], i);
-    for (std::size_t i = 0; i < population.size(); ++i) genotypes_[i] = population[i];
+    for (std::size_t i = 0; i < population.size(); ++i) check_genes(i, population[i]);
+    std::copy(population.begin(), population.end(), genotypes_.begin());
     for (int r = 0; r < num_robots_; ++r) start_generation(r);
   }
 
@@ -187,7 +187,10 @@ class EmbodiedEvolution {
     }
     world_->step(std::span<Slot>(slots_));
     ++world_steps_;
-    for (int r = 0; r < num_robots_; ++r) check_outcome(r);
+    // What the world reported, checked in every build before anything changes (world.hpp).
+    for (std::size_t r = 0; r < slots_.size(); ++r) {
+      if (slots_[r].agent != nullptr) check_step_outcome(std::span<const Slot>(slots_), r, "EmbodiedEvolution");
+    }
 
     // UpdateEnergy, reproduction and death. No genotype changes here, so every G_rec read below is the
     // genotype that controlled the partner robot during this step.
@@ -207,8 +210,8 @@ class EmbodiedEvolution {
       double& energy = energy_[i];
       energy = updated_energy(energy, out.energy_delta, e_max);  // Algorithm 2 line 13
 
-      if (out.mating_partner >= 0) {  // ExistGen(G_rec), Algorithm 1 line 13 (a controlled partner: check_outcome)
-        const Genotype& received = *slots_[static_cast<std::size_t>(out.mating_partner)].genotype;
+      if (out.mating_partner >= 0) {  // ExistGen(G_rec), Algorithm 1 line 13
+        const Genotype& received = *slots_[static_cast<std::size_t>(out.mating_partner)].genotype;  // checked
         ++st.matings;
         if (reproduction_(energy, e_max, rs.rng)) {  // ReprodCond(), line 13
           ++st.reproductive_matings;
@@ -315,6 +318,26 @@ class EmbodiedEvolution {
   [[nodiscard]] const Reproduction& reproduction() const noexcept { return reproduction_; }
 
  private:
+  // Genotype i of set_population: the layout's size, every gene inside its segment's bounds (not NaN).
+  void check_genes(std::size_t i, const Genotype& g) const {
+    if (static_cast<int>(g.size()) != layout_.size()) {
+      throw std::invalid_argument("EmbodiedEvolution::set_population: genotype " + std::to_string(i) + " has " +
+                                  std::to_string(g.size()) + " genes, the layout " + std::to_string(layout_.size()));
+    }
+    if (layout_.within_bounds(g)) return;
+    for (const Segment& seg : layout_.segments()) {
+      for (int k = 0; k < seg.size; ++k) {
+        const double x = g[static_cast<std::size_t>(seg.offset + k)];
+        if (seg.bounds.contains(x)) continue;
+        throw std::invalid_argument("EmbodiedEvolution::set_population: genotype " + std::to_string(i) + ", gene " +
+                                    std::to_string(seg.offset + k) + " (segment '" + seg.name + "') is " +
+                                    detail::format_double(x) + ", outside its bounds [" +
+                                    detail::format_double(seg.bounds.lower) + ", " +
+                                    detail::format_double(seg.bounds.upper) + "]");
+      }
+    }
+  }
+
   struct AgentStats {
     int matings = 0;
     int reproductive_matings = 0;
@@ -346,53 +369,6 @@ class EmbodiedEvolution {
   }
   [[nodiscard]] RobotState& robot(int r) noexcept { return robots_[static_cast<std::size_t>(r)]; }
   [[nodiscard]] const RobotState& robot(int r) const noexcept { return robots_[static_cast<std::size_t>(r)]; }
-
-  // What the world reported for a controlled robot r: a finite or infinite energy change (NaN would make the
-  // agent immortal, as NaN < 0 is false), no partner or another robot that was controlled in this step.
-  void check_outcome(int r) const {
-    const Slot& slot = slots_[static_cast<std::size_t>(r)];
-    if (slot.agent == nullptr) return;
-    const StepOutcome& out = slot.outcome;
-    const int p = out.mating_partner;
-    if (std::isnan(out.energy_delta) || (p != -1 && !controlled_partner(r, p))) [[unlikely]] {
-      throw_bad_outcome(r, out);
-    }
-  }
-
-  [[nodiscard]] bool controlled_partner(int r, int p) const noexcept {
-    return p >= 0 && p < num_robots_ && p != r && slots_[static_cast<std::size_t>(p)].agent != nullptr;
-  }
-
-  [[noreturn, gnu::cold, gnu::noinline]] void throw_bad_outcome(int r, const StepOutcome& out) const {
-    const std::string where = "EmbodiedEvolution: the world's step reported for robot " + std::to_string(r) + " ";
-    if (std::isnan(out.energy_delta)) throw std::logic_error(where + "a NaN energy_delta");
-    const int p = out.mating_partner;
-    std::string why = p == r                          ? "itself"
-                      : (p < 0 || p >= num_robots_) ? "not a robot index (expected -1 or 0.." +
-                                                          std::to_string(num_robots_ - 1) + ")"
-                                                    : "an idle robot";
-    throw std::logic_error(where + "mating_partner " + std::to_string(p) + ": " + why);
-  }
-
-  // Genotype i of set_population: the layout's size, every gene within its segment's bounds.
-  void check_genotype(const Genotype& g, std::size_t i) const {
-    const std::string where = "EmbodiedEvolution::set_population: genotype " + std::to_string(i);
-    if (static_cast<int>(g.size()) != layout_.size()) {
-      throw std::invalid_argument(where + " has " + std::to_string(g.size()) + " genes, the layout " +
-                                  std::to_string(layout_.size()));
-    }
-    if (layout_.within_bounds(g)) return;
-    for (const Segment& s : layout_.segments()) {
-      for (int k = s.offset; k < s.offset + s.size; ++k) {
-        const double x = g[static_cast<std::size_t>(k)];
-        if (s.bounds.contains(x)) continue;
-        throw std::invalid_argument(where + " gene " + std::to_string(k) + " (segment '" + s.name + "') is " +
-                                    detail::format_double(x) + ", outside its bounds [" +
-                                    detail::format_double(s.bounds.lower) + ", " +
-                                    detail::format_double(s.bounds.upper) + "]");
-      }
-    }
-  }
 
   // Algorithm 1 lines 3-7, then the first time-sharing.
   void start_generation(int r) {

@@ -75,10 +75,6 @@ std::vector<LifetimeRecord> evaluate_lifetime(World& world, std::span<const Geno
     records[r].survived = alive[r] != 0;
     records[r].final_energy = alive[r] != 0 ? config.initial_energy : 0.0;
   }
-  const auto live_partner = [&](std::size_t r, int p) {
-    return p >= 0 && static_cast<std::size_t>(p) < n && static_cast<std::size_t>(p) != r &&
-           alive[static_cast<std::size_t>(p)] != 0;
-  };
   for (int t = 0; t < config.steps; ++t) {
     for (std::size_t r = 0; r < n; ++r) {
       RobotSlot<Agent>& s = slots[r];
@@ -92,15 +88,7 @@ std::vector<LifetimeRecord> evaluate_lifetime(World& world, std::span<const Geno
     }
     world.step(std::span<RobotSlot<Agent>>(slots));
     for (std::size_t r = 0; r < n; ++r) {  // what the world reported, checked before anything is counted
-      if (alive[r] == 0) continue;
-      const StepOutcome& o = slots[r].outcome;
-      const bool bad_partner = o.mating_partner != -1 && !live_partner(r, o.mating_partner);
-      if (std::isnan(o.energy_delta) || bad_partner) [[unlikely]] {
-        throw std::logic_error("evaluate_lifetime: the world's step reported for robot " + std::to_string(r) +
-                               (bad_partner ? " mating_partner " + std::to_string(o.mating_partner) +
-                                                  ", not another live robot"
-                                            : std::string(" a NaN energy_delta")));
-      }
+      if (alive[r] != 0) check_step_outcome(std::span<const RobotSlot<Agent>>(slots), r, "evaluate_lifetime");
     }
     for (std::size_t r = 0; r < n; ++r) {
       if (alive[r] == 0) continue;

@@ -12,8 +12,12 @@
 
 #include <embevo/evolution/genotype.hpp>
 
+#include <cmath>
 #include <concepts>
+#include <cstddef>
 #include <span>
+#include <stdexcept>
+#include <string>
 
 namespace embevo {
 
@@ -58,6 +62,42 @@ struct RobotSlot {
 // Algorithm 1 lines 16-17: an agent whose energy fell below 0 dies.
 [[nodiscard]] constexpr bool energy_depleted(double energy) noexcept { return energy < 0.0; }
 
+// What a world reported for robot r, which an agent controlled in that step: the scheduler and
+// evaluate_lifetime check it in every build, before they change anything. The energy change must not be NaN
+// (NaN would make the agent immortal; an infinite change caps its energy or kills it); the mating partner is -1
+// or another robot that an agent controlled in the same step (a self-mating would count as reproductive against
+// Section 3.3's rule; an index past the robots would read past the slots). Throws std::logic_error naming
+// `caller`, the robot and the value.
+namespace detail {
+
+// The message of a bad report (out of line and cold: the check's fast path stays a few compares).
+[[noreturn, gnu::cold, gnu::noinline]] inline void throw_bad_step_outcome(const char* caller, std::size_t r,
+                                                                           const StepOutcome& out,
+                                                                           std::size_t num_robots, bool idle) {
+  const std::string where = std::string(caller) + ": the world's step reported for robot " + std::to_string(r) + " ";
+  if (std::isnan(out.energy_delta)) throw std::logic_error(where + "a NaN energy_delta");
+  const int p = out.mating_partner;
+  const std::string why = p == static_cast<int>(r) ? std::string("a robot cannot mate with itself")
+                          : idle                   ? std::string("that robot is idle")
+                                                   : "expected -1 or a robot index (0.." +
+                                                         std::to_string(num_robots - 1) + ")";
+  throw std::logic_error(where + "mating_partner " + std::to_string(p) + ": " + why);
+}
+
+}  // namespace detail
+
+template <class Agent>
+void check_step_outcome(std::span<const RobotSlot<Agent>> slots, std::size_t r, const char* caller) {
+  const StepOutcome& out = slots[r].outcome;
+  const int p = out.mating_partner;
+  const bool in_range = p >= 0 && static_cast<std::size_t>(p) < slots.size();
+  const bool idle = in_range && slots[static_cast<std::size_t>(p)].agent == nullptr;
+  if (std::isnan(out.energy_delta) || (p != -1 && (!in_range || idle || static_cast<std::size_t>(p) == r)))
+      [[unlikely]] {
+    detail::throw_bad_step_outcome(caller, r, out, slots.size(), idle);
+  }
+}
+
 // A world that N_sub robots act in, each under the virtual agent the scheduler assigns to it.
 //  - Agent: the per-virtual-agent controller state (learners, selector, cooldowns...), move-constructible (the
 //    scheduler keeps them in a std::vector). The scheduler allocates N_sub x N_va of them once, with
@@ -73,6 +113,7 @@ struct RobotSlot {
 //    start their generations asynchronously, under centralized selection all together (in robot order).
 template <class W>
 concept EmbodiedWorld =
+    // A movable Agent: the scheduler keeps its agents in a std::vector.
     requires { typename W::Agent; } && std::move_constructible<typename W::Agent> &&
     requires(W& w, const W& cw, typename W::Agent& a, const Genotype& g, AgentId id,
              std::span<RobotSlot<typename W::Agent>> slots) {
