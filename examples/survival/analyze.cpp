@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
     const auto dir = out / "analysis";
     std::error_code error;
     state.started = true;
-    if (std::filesystem::create_directory(dir, error)) survival::detail::sync_folder(out);
+    if (std::filesystem::create_directory(dir, error)) survival::sync_folder(out);
     if (error) throw survival::OutputError(survival::printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
     survival::remove_stale_temporaries(dir);
     survival::write_file_atomically(dir / "fig5_selection_policy.csv", fig5);

@@ -67,12 +67,12 @@ struct TaskConfig {
 struct LearningConfig {
   int angle_tiles = 11;          // tiles per tiling in the angle dimension (Section 3.3)
   int distance_tiles = 4;        // tiles per tiling in the distance dimension (Section 3.3)
-  std::string tiling_offsets = "uniform";        // "uniform" (the paper) or "asymmetric" (Sutton)
+  embevo::TilingOffsets tiling_offsets = embevo::TilingOffsets::uniform;  // the paper; or Sutton's asymmetric
   int angle_centres = 4;         // RBF centres in the angle dimension (Section 3.3)
   int distance_centres = 3;      // RBF centres in the distance dimension (Section 3.3)
   double rbf_sigma = std::numbers::sqrt2 / 4.0;  // RBF width on normalized inputs (Section 3.3)
   double greedy_threshold = 0.001;               // tau below this: greedy action selection (Section 3.5)
-  std::string traces = "replacing_with_clearing";  // or "replacing", "accumulating" (Eq. 5)
+  embevo::TraceKind traces = embevo::TraceKind::replacing_with_clearing;  // or replacing, accumulating (Eq. 5)
   bool shaping = true;           // use the evolved shaping rewards in the Q-value updates (Section 5 tests both)
   // Algorithm 3 line 23's divisor: N_t as printed, or |I_s| (a not-visible state then learns at alpha too).
   embevo::StepDivisor step_divisor = embevo::StepDivisor::tilings;
@@ -238,7 +238,8 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     auto& l = c.learning;
     b.integer("angle_tiles", l.angle_tiles, 1, 100, {"tiles per tiling in the angle dimension", "3.3"});
     b.integer("distance_tiles", l.distance_tiles, 1, 100, {"tiles per tiling in the distance dimension", "3.3"});
-    b.choice("tiling_offsets", l.tiling_offsets, {"uniform", "asymmetric"},
+    b.enumeration("tiling_offsets", l.tiling_offsets,
+                  {{"uniform", embevo::TilingOffsets::uniform}, {"asymmetric", embevo::TilingOffsets::asymmetric}},
              {"tiling displacements: uniform (the paper), or Sutton's asymmetric ones", "3.3"});
     b.integer("angle_centres", l.angle_centres, 1, 32,
               {"RBF centres in the angle dimension (sizes the shaping genes)", "3.3"});
@@ -247,7 +248,10 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.number("rbf_sigma", l.rbf_sigma, closed(0.001, 100.0), {"RBF width on the normalized inputs (Eq. 10)", "3.3"});
     b.number("greedy_threshold", l.greedy_threshold, above(0.0, 1000.0),
              {"a tau below this selects greedily", "3.5"});
-    b.choice("traces", l.traces, {"replacing_with_clearing", "replacing", "accumulating"},
+    b.enumeration("traces", l.traces,
+                  {{"replacing_with_clearing", embevo::TraceKind::replacing_with_clearing},
+                   {"replacing", embevo::TraceKind::replacing},
+                   {"accumulating", embevo::TraceKind::accumulating}},
              {"eligibility traces (Eq. 5, Algorithm 3 lines 11-13)", "2.3.1"});
     b.boolean("shaping", l.shaping, {"use the evolved shaping rewards in the Q-value updates", "5"});
     b.enumeration("step_divisor", l.step_divisor,

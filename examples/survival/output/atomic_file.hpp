@@ -52,21 +52,23 @@ inline long temporary_owner(std::string_view name) {
   return pid;
 }
 
-// Flushes a folder's entries (a rename or a new file in it) to the disk. File systems that cannot (EINVAL) are
-// let be.
+}  // namespace detail
+
+// Flushes a folder's entries (a rename, a new file or folder in it) to the disk; throws OutputError. File
+// systems that cannot (EINVAL, EROFS) are let be.
 inline void sync_folder(const std::filesystem::path& folder) {
   const std::string name = folder.empty() ? std::string(".") : folder.string();
   const int fd = ::open(name.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) throw OutputError(printable(name, 300) + ": cannot open the folder to flush it (" + errno_text(errno) + ")");
+  if (fd < 0) {
+    throw OutputError(printable(name, 300) + ": cannot open the folder to flush it (" + detail::errno_text(errno) + ")");
+  }
   const int result = ::fsync(fd);
   const int error = errno;
   ::close(fd);
   if (result != 0 && error != EINVAL && error != EROFS) {
-    throw OutputError(printable(name, 300) + ": cannot flush the folder (" + errno_text(error) + ")");
+    throw OutputError(printable(name, 300) + ": cannot flush the folder (" + detail::errno_text(error) + ")");
   }
 }
-
-}  // namespace detail
 
 // Whether `name` is a temporary of write_file_atomically (NAME.tmp.<pid>.<counter>).
 [[nodiscard]] inline bool is_temporary_name(std::string_view name) { return detail::temporary_owner(name) >= 0; }
@@ -96,7 +98,7 @@ inline void write_file_atomically(const std::filesystem::path& path, std::string
   if (::fsync(fd) != 0) fail("cannot flush the file to the disk", errno, true);
   if (::close(fd) != 0) fail("cannot close the file", errno, false);
   if (::rename(temporary.c_str(), path.c_str()) != 0) fail("cannot rename the finished file into place", errno, false);
-  detail::sync_folder(path.parent_path());
+  sync_folder(path.parent_path());
 }
 
 // Removes the temporaries in `folder` (not below it) that a process left behind: those of a process that no

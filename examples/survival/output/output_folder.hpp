@@ -129,7 +129,7 @@ class OutputFolder {
     std::error_code error;
     const bool created = std::filesystem::create_directories(path, error);
     if (error) throw OutputError(shown + ": cannot create the output folder (" + error.message() + ")");
-    if (created) detail::sync_folder(path.parent_path());
+    if (created) sync_folder(path.parent_path());
     OutputFolder folder(path, ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
     if (folder.fd_ < 0) throw OutputError(shown + ": cannot open the output folder (" + detail::errno_text(errno) + ")");
     if (::flock(folder.fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -145,7 +145,7 @@ class OutputFolder {
                             error.message() + ")");
         }
       }
-      detail::sync_folder(path);
+      sync_folder(path);
     }
     return folder;
   }
@@ -170,7 +170,7 @@ class OutputFolder {
   [[nodiscard]] std::filesystem::path subfolder(const std::string& name) const {
     const auto sub = path_ / name;
     std::error_code error;
-    if (std::filesystem::create_directory(sub, error)) detail::sync_folder(path_);
+    if (std::filesystem::create_directory(sub, error)) sync_folder(path_);
     if (error) throw OutputError(printable(sub.string(), 300) + ": cannot create the folder (" + error.message() + ")");
     return sub;
   }

@@ -60,13 +60,7 @@ class ReplayRecorder {
       : robots_(config.robots),
         batteries_(config.batteries.count),
         capacity_(capacity),
-        w_(segment(layout, survival::paper_segment::w)),
-        v_foraging_(segment(layout, survival::paper_segment::v_foraging)),
-        v_mating_(segment(layout, survival::paper_segment::v_mating)),
-        alpha_(segment(layout, survival::paper_segment::alpha).offset),
-        gamma_(segment(layout, survival::paper_segment::gamma).offset),
-        lambda_(segment(layout, survival::paper_segment::lambda).offset),
-        tau_(segment(layout, survival::paper_segment::tau).offset) {}
+        genes_(segments(layout)) {}
 
   // Appends the frame after world step `step` (the run's 0-based step count); controllers[r] says who
   // controlled robot r during it. Call after the step, before anything changes the world. Throws ReplayError
@@ -145,11 +139,12 @@ class ReplayRecorder {
     Lifetime* lifetime = nullptr;  // a node of lifetimes_ (stable in a std::map)
   };
 
-  static embevo::Segment segment(const embevo::GenotypeLayout& layout, std::string_view name) {
-    for (const embevo::Segment& s : layout.segments()) {
-      if (s.name == name) return s;
+  static PaperSegments segments(const embevo::GenotypeLayout& layout) {
+    try {
+      return PaperSegments(layout);
+    } catch (const std::invalid_argument& e) {
+      throw ReplayError(std::string("replay: ") + e.what());
     }
-    throw ReplayError("replay: the genotype layout has no segment \"" + std::string(name) + "\"");
   }
 
   static void check_potentials(const SurvivalWorld& world) {
@@ -256,8 +251,8 @@ class ReplayRecorder {
         x.state = static_cast<std::uint8_t>(s.selector);
         x.state_value = {static_cast<float>(s.x[0]), static_cast<float>(s.x[1])};
       }
-      x.phi = static_cast<float>(mating ? phi(*mating_potential_, s, view(*c.genotype, v_mating_))
-                                        : phi(*foraging_potential_, s, view(*c.genotype, v_foraging_)));
+      x.phi = static_cast<float>(mating ? phi(*mating_potential_, s, view(*c.genotype, genes_.v_mating))
+                                        : phi(*foraging_potential_, s, view(*c.genotype, genes_.v_foraging)));
     }
     ids_[slot * static_cast<std::size_t>(robots_) + i] = id;
     return x;
@@ -281,11 +276,11 @@ class ReplayRecorder {
     out.agent = l.agent;
     out.generation = l.generation;
     const auto gene = [&](int offset) { return l.genotype[static_cast<std::size_t>(offset)]; };
-    out.alpha = gene(alpha_);
-    out.gamma = gene(gamma_);
-    out.lambda = gene(lambda_);
-    out.tau = gene(tau_);
-    const auto w = view(l.genotype, w_);
+    out.alpha = gene(genes_.alpha);
+    out.gamma = gene(genes_.gamma);
+    out.lambda = gene(genes_.lambda);
+    out.tau = gene(genes_.tau);
+    const auto w = view(l.genotype, genes_.w);
     out.w.assign(w.begin(), w.end());
     out.potential.reserve(kPotentialValues);
     const auto grid = [&](const SurvivalWorld::Potential& p, std::span<const double> v, int selector) {
@@ -302,8 +297,8 @@ class ReplayRecorder {
         out.potential.push_back(static_cast<float>(phi(p, embevo::FeatureState<2>::special_state(k), v)));
       }
     };
-    const auto vf = view(l.genotype, v_foraging_);
-    const auto vm = view(l.genotype, v_mating_);
+    const auto vf = view(l.genotype, genes_.v_foraging);
+    const auto vm = view(l.genotype, genes_.v_mating);
     grid(*foraging_potential_, vf, 0);
     grid(*mating_potential_, vm, mating_selector::face);
     grid(*mating_potential_, vm, mating_selector::tail_led);
@@ -315,13 +310,7 @@ class ReplayRecorder {
   int robots_;
   int batteries_;
   std::size_t capacity_;
-  embevo::Segment w_;
-  embevo::Segment v_foraging_;
-  embevo::Segment v_mating_;
-  int alpha_;
-  int gamma_;
-  int lambda_;
-  int tau_;
+  PaperSegments genes_;
   std::optional<SurvivalWorld::Potential> foraging_potential_;
   std::optional<SurvivalWorld::Potential> mating_potential_;
 

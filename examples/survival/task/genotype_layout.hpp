@@ -59,4 +59,26 @@ struct PaperGenotypeConfig {
   return layout;
 }
 
+// Where the paper's segments sit in a layout, looked up once: the segments w, v^1 and v^2 and the offsets of
+// the four metaparameter genes. Throws std::invalid_argument (GenotypeLayout::segment, naming the segment and
+// the layout's segments) when the layout lacks one.
+struct PaperSegments {
+  embevo::Segment w;           // G1:5
+  embevo::Segment v_foraging;  // G6:20
+  embevo::Segment v_mating;    // G21:47
+  int alpha;                   // G48
+  int gamma;                   // G49
+  int lambda;                  // G50
+  int tau;                     // G51
+
+  explicit PaperSegments(const embevo::GenotypeLayout& layout)
+      : w(layout.segment(paper_segment::w)),
+        v_foraging(layout.segment(paper_segment::v_foraging)),
+        v_mating(layout.segment(paper_segment::v_mating)),
+        alpha(layout.segment(paper_segment::alpha).offset),
+        gamma(layout.segment(paper_segment::gamma).offset),
+        lambda(layout.segment(paper_segment::lambda).offset),
+        tau(layout.segment(paper_segment::tau).offset) {}
+};
+
 }  // namespace survival

@@ -34,23 +34,6 @@
 
 namespace survival {
 
-namespace detail {
-
-inline embevo::TraceKind trace_kind(const std::string& name) {
-  if (name == "replacing_with_clearing") return embevo::TraceKind::replacing_with_clearing;
-  if (name == "replacing") return embevo::TraceKind::replacing;
-  if (name == "accumulating") return embevo::TraceKind::accumulating;
-  throw std::invalid_argument("learning.traces: unknown trace kind \"" + name + "\"");
-}
-
-inline embevo::TilingOffsets tiling_offsets(const std::string& name) {
-  if (name == "uniform") return embevo::TilingOffsets::uniform;
-  if (name == "asymmetric") return embevo::TilingOffsets::asymmetric;
-  throw std::invalid_argument("learning.tiling_offsets: unknown offsets \"" + name + "\"");
-}
-
-}  // namespace detail
-
 class SurvivalWorld {
  public:
   using Agent = SurvivalAgent;
@@ -65,18 +48,12 @@ class SurvivalWorld {
         mating_coder_(coder_config(config.learning, 2)),
         foraging_potential_(potential_config(config.learning, 1)),
         mating_potential_(potential_config(config.learning, 2)),
-        traces_(detail::trace_kind(config.learning.traces)),
-        w_(layout.segment(paper_segment::w)),
-        v_foraging_(layout.segment(paper_segment::v_foraging)),
-        v_mating_(layout.segment(paper_segment::v_mating)),
-        alpha_(layout.segment(paper_segment::alpha).offset),
-        gamma_(layout.segment(paper_segment::gamma).offset),
-        lambda_(layout.segment(paper_segment::lambda).offset),
-        tau_(layout.segment(paper_segment::tau).offset) {
+        traces_(config.learning.traces),
+        genes_(layout) {
     survival::validate(config_.encoder);
-    check_segment(w_, kSelectorInputs, "w");
-    check_segment(v_foraging_, foraging_potential_.num_parameters(), "v_foraging");
-    check_segment(v_mating_, mating_potential_.num_parameters(), "v_mating");
+    check_segment(genes_.w, kSelectorInputs, "w");
+    check_segment(genes_.v_foraging, foraging_potential_.num_parameters(), "v_foraging");
+    check_segment(genes_.v_mating, mating_potential_.num_parameters(), "v_mating");
     for (std::size_t a = 0; a < foraging_arcs_.size(); ++a) foraging_arcs_[a] = arc(config_.task.foraging_actions[a]);
     for (std::size_t a = 0; a < mating_arcs_.size(); ++a) mating_arcs_[a] = arc(config_.task.mating_actions[a]);
   }
@@ -96,13 +73,13 @@ class SurvivalWorld {
   // parameters and the metaparameters are views of / values from the genotype (Section 3.5): the genotype must
   // outlive the agent's steps.
   void begin_lifetime(Agent& agent, const embevo::Genotype& genotype, embevo::AgentId /*id*/) const {
-    agent.selector.emplace(view(genotype, w_));
-    agent.foraging_potential = view(genotype, v_foraging_);
-    agent.mating_potential = view(genotype, v_mating_);
-    const embevo::LearningRates rates{genotype[static_cast<std::size_t>(alpha_)],
-                                      genotype[static_cast<std::size_t>(gamma_)],
-                                      genotype[static_cast<std::size_t>(lambda_)]};
-    const double tau = genotype[static_cast<std::size_t>(tau_)];
+    agent.selector.emplace(view(genotype, genes_.w));
+    agent.foraging_potential = view(genotype, genes_.v_foraging);
+    agent.mating_potential = view(genotype, genes_.v_mating);
+    const embevo::LearningRates rates{genotype[static_cast<std::size_t>(genes_.alpha)],
+                                      genotype[static_cast<std::size_t>(genes_.gamma)],
+                                      genotype[static_cast<std::size_t>(genes_.lambda)]};
+    const double tau = genotype[static_cast<std::size_t>(genes_.tau)];
     for_each_learner(agent, [&](auto& learner) {
       learner.set_rates(rates);
       learner.policy().set_tau(tau);
@@ -174,7 +151,7 @@ class SurvivalWorld {
     c.tiles = {l.angle_tiles, l.distance_tiles};
     c.selectors = selectors;
     c.specials = 3;  // the three not-visible states (Section 3.3)
-    c.offsets = detail::tiling_offsets(l.tiling_offsets);
+    c.offsets = l.tiling_offsets;
     c.special_tiles = l.special_tiles;
     return c;
   }
@@ -323,13 +300,7 @@ class SurvivalWorld {
   Potential foraging_potential_;
   Potential mating_potential_;
   embevo::TraceKind traces_;
-  embevo::Segment w_;
-  embevo::Segment v_foraging_;
-  embevo::Segment v_mating_;
-  int alpha_;
-  int gamma_;
-  int lambda_;
-  int tau_;
+  PaperSegments genes_;
   std::array<double, kMaxRobots> rewards_{};
   std::int64_t world_steps_ = 0;  // completed step() calls (the cooldown's world clock)
   std::array<CommandArc, kForagingActions> foraging_arcs_{};

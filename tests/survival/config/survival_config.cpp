@@ -115,12 +115,12 @@ TEST_CASE("SurvivalConfig: every default is the paper's value (Sections 3.1-3.6)
   CHECK(kTilings == 3);
   CHECK(c.learning.angle_tiles == 11);
   CHECK(c.learning.distance_tiles == 4);
-  CHECK(c.learning.tiling_offsets == "uniform");
+  CHECK(c.learning.tiling_offsets == embevo::TilingOffsets::uniform);
   CHECK(c.learning.angle_centres == 4);
   CHECK(c.learning.distance_centres == 3);
   CHECK(c.learning.rbf_sigma == std::sqrt(2.0) / 4.0);
   CHECK(c.learning.greedy_threshold == 0.001);
-  CHECK(c.learning.traces == "replacing_with_clearing");
+  CHECK(c.learning.traces == embevo::TraceKind::replacing_with_clearing);
   CHECK(c.learning.shaping);
   // Section 3.2: the 2.5 m x 2.5 m arena with eight battery packs; Section 3.3: 240 ms steps.
   CHECK(c.arena.width == 2.5);
@@ -246,12 +246,12 @@ TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[surviv
     c.task.mating_actions[6] = {-100.0, -99.5};
     c.learning.angle_tiles = 9;
     c.learning.distance_tiles = 5;
-    c.learning.tiling_offsets = "asymmetric";
+    c.learning.tiling_offsets = embevo::TilingOffsets::asymmetric;
     c.learning.angle_centres = 5;
     c.learning.distance_centres = 2;
     c.learning.rbf_sigma = 0.3;
     c.learning.greedy_threshold = 0.01;
-    c.learning.traces = "accumulating";
+    c.learning.traces = embevo::TraceKind::accumulating;
     c.learning.shaping = false;
     c.arena.width = 3.0;
     c.arena.height = 2.0;
@@ -313,7 +313,8 @@ TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[surviv
     CHECK(back.evolution.initial_energy == 321.5);
     CHECK(back.genotype.tau_init.hi == 2.0);
     CHECK(back.task.mating_actions[6] == WheelPair{-100.0, -99.5});
-    CHECK(back.learning.traces == "accumulating");
+    CHECK(back.learning.traces == embevo::TraceKind::accumulating);
+    CHECK(back.learning.tiling_offsets == embevo::TilingOffsets::asymmetric);
     CHECK_FALSE(back.learning.shaping);
     CHECK(back.batteries.count == 5);
     CHECK(back.robot.face.y == 0.001);

@@ -89,3 +89,36 @@ TEST_CASE("PaperGenotypeConfig: alpha's bounds apart from its init range; w and 
   for (int i = 5; i < 47; ++i) CHECK(g[static_cast<std::size_t>(i)] == 1.5);   // v ~ N(1.5, 0)
 }
 
+
+TEST_CASE("PaperSegments: where Section 3.5's segments sit (G1:5, G6:20, G21:47, G48-G51 as 0-based offsets)") {
+  const survival::PaperSegments g(survival::paper_genotype_layout());
+  CHECK(g.w.offset == 0);
+  CHECK(g.w.size == 5);
+  CHECK(g.v_foraging.offset == 5);
+  CHECK(g.v_foraging.size == 15);
+  CHECK(g.v_mating.offset == 20);
+  CHECK(g.v_mating.size == 27);
+  CHECK(g.alpha == 47);
+  CHECK(g.gamma == 48);
+  CHECK(g.lambda == 49);
+  CHECK(g.tau == 50);
+  // Other sizes move the offsets: 3 weights, 4 and 6 shaping genes -> v^1 at 3, v^2 at 7, alpha at 13.
+  survival::PaperGenotypeConfig c;
+  c.num_selector_weights = 3;
+  c.num_foraging_shaping = 4;
+  c.num_mating_shaping = 6;
+  const survival::PaperSegments h(survival::paper_genotype_layout(c));
+  CHECK(h.v_foraging.offset == 3);
+  CHECK(h.v_mating.offset == 7);
+  CHECK(h.alpha == 13);
+  CHECK(h.tau == 16);
+  // A layout without tau is refused, naming it.
+  embevo::GenotypeLayout partial;
+  partial.add("w", 5, embevo::GaussianInit{0.0, 0.1})
+      .add("v_foraging", 15, embevo::GaussianInit{0.0, 0.1})
+      .add("v_mating", 27, embevo::GaussianInit{0.0, 0.1})
+      .add("alpha", 1, embevo::UniformInit{0.0, 0.3})
+      .add("gamma", 1, embevo::UniformInit{0.0, 1.0})
+      .add("lambda", 1, embevo::UniformInit{0.0, 1.0});
+  CHECK_THROWS_WITH(survival::PaperSegments(partial), Catch::Contains("'tau'"));
+}

@@ -726,12 +726,6 @@ TEST_CASE("SurvivalWorld: invalid configurations are rejected with the parameter
   c.robots = static_cast<int>(kMaxRobots) + 1;
   CHECK_THAT(message(c), Catch::Contains("robots"));
   c = SurvivalConfig{};
-  c.learning.tiling_offsets = "diagonal";
-  CHECK_THAT(message(c), Catch::Contains("learning.tiling_offsets"));
-  c = SurvivalConfig{};
-  c.learning.traces = "dutch";
-  CHECK_THAT(message(c), Catch::Contains("learning.traces"));
-  c = SurvivalConfig{};
   c.vision.face_range = -1.0;
   CHECK_THAT(message(c), Catch::Contains("face_range"));
   c = SurvivalConfig{};
@@ -739,14 +733,6 @@ TEST_CASE("SurvivalWorld: invalid configurations are rejected with the parameter
   CHECK_THAT(message(c), Catch::Contains("v_foraging"));
 }
 
-TEST_CASE("SurvivalWorld: an unknown trace kind is rejected at construction, not at make_agent",
-          "[survival_world]") {
-  // Project standard: invalid configuration is rejected at construction (the JSON reader already limits the
-  // choices; this guards C++ users).
-  SurvivalConfig c;
-  c.learning.traces = "dutch";
-  CHECK_THROWS_AS(SurvivalWorld(c, survival::paper_genotype_layout(), 1), std::invalid_argument);
-}
 
 namespace {
 
