@@ -10,6 +10,10 @@ option(EMBEVO_BUILD_EXAMPLES "Build the example programs (the survival task)" ${
 option(EMBEVO_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" OFF)
 option(EMBEVO_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(EMBEVO_SANITIZE "Build the project's own targets with AddressSanitizer and UBSan" OFF)
+# Checks of how the code builds, not of what it does: every public header compiled alone, and the packaging
+# consumers (install + find_package, add_subdirectory, FetchContent). The sanitizer stage of CI turns them off:
+# the Release stage has run them, and under the sanitizers they would find nothing more.
+option(EMBEVO_BUILD_CHECKS "With the tests: build the headers-alone and packaging checks" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)

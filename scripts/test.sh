@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite: installs what is missing, builds (Release, warnings as errors) and runs ctest.
 # Usage: scripts/test.sh [--sanitize] [--viewer]
-#   --sanitize  the same in build-asan/ with AddressSanitizer and UndefinedBehaviorSanitizer, without the replay
-#               viewer's browser tests (ctest label viewer: they test the page, not the C++) unless --viewer is
-#               given too
+#   --sanitize  the same in build-asan/ with AddressSanitizer and UndefinedBehaviorSanitizer (at -O1), without the
+#               replay viewer's browser tests (ctest label viewer: they test the page, not the C++) unless --viewer
+#               is given too, and without the build-only checks (headers alone, packaging)
 #   --viewer    also installs what the viewer's browser tests need (scripts/install-deps.sh --viewer: Chromium,
 #               Node.js, puppeteer-core) and requires them to run (EMBEVO_VIEWER_TESTS=ON). Without it they run
 #               when Chromium, Node.js and tests/viewer/node_modules are there, and are reported skipped otherwise.
@@ -25,7 +25,11 @@ options=(-DCMAKE_BUILD_TYPE=Release)
 ctest_options=()
 if [[ $sanitize -eq 1 ]]; then
   build="$root/build-asan"
-  options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DEMBEVO_SANITIZE=ON)
+  # -O1 and line tables only (-g1): the sanitizers' stack traces keep their files and lines, and the build is
+  # much shorter than at -O2 -g (CI's budget). No headers-alone or packaging checks (EMBEVO_BUILD_CHECKS=OFF): they test
+  # how the code builds, which the Release build has just checked.
+  options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DEMBEVO_SANITIZE=ON
+    -DEMBEVO_BUILD_CHECKS=OFF)
   [[ $viewer -eq 1 ]] || ctest_options=(-LE viewer)
 fi
 if [[ $viewer -eq 1 ]]; then options+=(-DEMBEVO_VIEWER_TESTS=ON); else options+=(-DEMBEVO_VIEWER_TESTS=AUTO); fi

@@ -38,41 +38,43 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/survival/programs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/survival/replay/replay_programs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.cmake)
 
-# Every public header compiles on its own (it carries its own includes), and two translation units that
-# include all of them link together (no missing inline, no ODR violation).
-file(GLOB_RECURSE EMBEVO_PUBLIC_HEADERS CONFIGURE_DEPENDS
-  RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/embevo/*.hpp)
-set(header_sources "")
-foreach(header IN LISTS EMBEVO_PUBLIC_HEADERS)
-  string(MAKE_C_IDENTIFIER ${header} id)
-  set(generated ${CMAKE_CURRENT_BINARY_DIR}/headers_alone/${id}.cpp)
-  file(CONFIGURE OUTPUT ${generated} CONTENT "#include <${header}>\n#include <${header}>\n")
-  list(APPEND header_sources ${generated})
-endforeach()
-add_executable(test_headers_alone ${header_sources} support/headers_main.cpp support/headers_second_tu.cpp)
-target_link_libraries(test_headers_alone PRIVATE embevo::embevo embevo_settings)
-add_test(NAME test_headers_alone COMMAND test_headers_alone)
+if(EMBEVO_BUILD_CHECKS)
+  # Every public header compiles on its own (it carries its own includes), and two translation units that
+  # include all of them link together (no missing inline, no ODR violation).
+  file(GLOB_RECURSE EMBEVO_PUBLIC_HEADERS CONFIGURE_DEPENDS
+    RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/embevo/*.hpp)
+  set(header_sources "")
+  foreach(header IN LISTS EMBEVO_PUBLIC_HEADERS)
+    string(MAKE_C_IDENTIFIER ${header} id)
+    set(generated ${CMAKE_CURRENT_BINARY_DIR}/headers_alone/${id}.cpp)
+    file(CONFIGURE OUTPUT ${generated} CONTENT "#include <${header}>\n#include <${header}>\n")
+    list(APPEND header_sources ${generated})
+  endforeach()
+  add_executable(test_headers_alone ${header_sources} support/headers_main.cpp support/headers_second_tu.cpp)
+  target_link_libraries(test_headers_alone PRIVATE embevo::embevo embevo_settings)
+  add_test(NAME test_headers_alone COMMAND test_headers_alone)
 
-# The three ways a downstream project consumes embevo: find_package after install, add_subdirectory and
-# FetchContent (from this source tree, nothing downloaded).
-set(consumer_dir ${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer)
-set(pkg_dir ${CMAKE_CURRENT_BINARY_DIR}/packaging)
-add_test(NAME packaging_install
-  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${pkg_dir}/prefix)
-add_test(NAME packaging_find_package COMMAND ${CMAKE_CTEST_COMMAND}
-  --build-and-test ${consumer_dir} ${pkg_dir}/find_package --build-generator ${CMAKE_GENERATOR}
-  --build-options -DEMBEVO_CONSUME=find_package -DCMAKE_PREFIX_PATH=${pkg_dir}/prefix
-  --test-command consumer)
-add_test(NAME packaging_add_subdirectory COMMAND ${CMAKE_CTEST_COMMAND}
-  --build-and-test ${consumer_dir} ${pkg_dir}/add_subdirectory --build-generator ${CMAKE_GENERATOR}
-  --build-options -DEMBEVO_CONSUME=add_subdirectory -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-  --test-command consumer)
-add_test(NAME packaging_fetchcontent COMMAND ${CMAKE_CTEST_COMMAND}
-  --build-and-test ${consumer_dir} ${pkg_dir}/fetchcontent --build-generator ${CMAKE_GENERATOR}
-  --build-options -DEMBEVO_CONSUME=fetchcontent -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-  --test-command consumer)
-set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
-set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)
+  # The three ways a downstream project consumes embevo: find_package after install, add_subdirectory and
+  # FetchContent (from this source tree, nothing downloaded).
+  set(consumer_dir ${CMAKE_CURRENT_SOURCE_DIR}/packaging/consumer)
+  set(pkg_dir ${CMAKE_CURRENT_BINARY_DIR}/packaging)
+  add_test(NAME packaging_install
+    COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${pkg_dir}/prefix)
+  add_test(NAME packaging_find_package COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${consumer_dir} ${pkg_dir}/find_package --build-generator ${CMAKE_GENERATOR}
+    --build-options -DEMBEVO_CONSUME=find_package -DCMAKE_PREFIX_PATH=${pkg_dir}/prefix
+    --test-command consumer)
+  add_test(NAME packaging_add_subdirectory COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${consumer_dir} ${pkg_dir}/add_subdirectory --build-generator ${CMAKE_GENERATOR}
+    --build-options -DEMBEVO_CONSUME=add_subdirectory -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    --test-command consumer)
+  add_test(NAME packaging_fetchcontent COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${consumer_dir} ${pkg_dir}/fetchcontent --build-generator ${CMAKE_GENERATOR}
+    --build-options -DEMBEVO_CONSUME=fetchcontent -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    --test-command consumer)
+  set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
+  set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)
+endif()
 
 # embevo::math gives the same bits whatever the instruction set: the fingerprint program built for the baseline and
 # with -march=haswell (FMA, AVX2 gathers) prints the same. With GCC, a third build without -ffp-contract=off must
@@ -101,7 +103,8 @@ if(EMBEVO_HAVE_MARCH_HASWELL AND embevo_cpu_has_fma)
     target_include_directories(math_fingerprint_contracted PRIVATE ${PROJECT_SOURCE_DIR}/include)
     target_compile_features(math_fingerprint_contracted PRIVATE cxx_std_20)
     target_link_libraries(math_fingerprint_contracted PRIVATE embevo_settings)
-    target_compile_options(math_fingerprint_contracted PRIVATE -march=haswell -ffp-contract=fast)
+    # -O2 whatever the build type: GCC fuses only when optimizing that far (the sanitizer stage builds at -O1).
+    target_compile_options(math_fingerprint_contracted PRIVATE -O2 -march=haswell -ffp-contract=fast)
     add_test(NAME test_math_contraction_changes_bits COMMAND ${CMAKE_COMMAND}
       -DFIRST=$<TARGET_FILE:math_fingerprint> -DSECOND=$<TARGET_FILE:math_fingerprint_contracted>
       -P ${CMAKE_CURRENT_SOURCE_DIR}/support/compare_outputs.cmake)

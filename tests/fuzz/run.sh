@@ -21,5 +21,21 @@ dict="$build/config.dict"
   printf '%s\n' '"{"' '"}"' '"["' '"]"' '","' '":"' '"true"' '"false"' '"null"' '"1e400"' '"-0"' '"5e-324"' '"\\u0000"'
 } >"$dict"
 cd "$build"
-./config_fuzzer -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-  -dict="$dict" "$work" 2>&1 | tail -n 25
+# A fixed seed (EMBEVO_FUZZ_SEED) makes a run repeatable on one machine: what CI finds, the same command finds
+# again. On failure the oracle's own line ("config oracle violated: ...") and the saved input are printed first,
+# since the sanitizer's stack trace below them says only where the fuzz target aborted.
+rm -f crash-* timeout-* oom-* fuzz.log
+status=0
+./config_fuzzer -seed="${EMBEVO_FUZZ_SEED:-1}" -max_total_time="$seconds" -max_len=8192 -timeout=10 \
+  -rss_limit_mb=2048 -print_final_stats=1 -dict="$dict" "$work" >fuzz.log 2>&1 || status=$?
+if [[ $status -ne 0 ]]; then
+  grep -a -A1 "config oracle violated" fuzz.log | cut -c1-2000 || true
+  for input in crash-* timeout-* oom-*; do
+    [[ -e $input ]] || continue
+    echo "input $build/$input ($(wc -c <"$input") bytes), base64:"
+    base64 -w0 "$input" | cut -c1-12000
+    echo
+  done
+fi
+tail -n 25 fuzz.log
+exit "$status"

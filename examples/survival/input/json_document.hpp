@@ -117,20 +117,32 @@ class CheckedJsonBuilder {
   [[nodiscard]] json& root() noexcept { return root_; }
 
  private:
-  // The dotted path of the value being read: keys joined by '.', array elements as [i].
+  // The dotted path of the value being read: keys joined by '.', array elements as [i]. A path longer than
+  // kMaxPathBytes (32 levels of 40-character keys would make a message of kilobytes) keeps its innermost levels
+  // that fit, after "...": cut between levels, so never inside an escape or a UTF-8 sequence.
+  static constexpr std::size_t kMaxPathBytes = 200;
   [[nodiscard]] std::string current_path() const {
-    std::string p;
+    std::vector<std::string> pieces;  // each level with the '.' that joins it to the one before, if any
     for (std::size_t i = 0; i < path_.size(); ++i) {
+      std::string piece;
       if (is_array_[i]) {
         // An array's count includes an element that is a container being read (put() counted it).
         const bool inner = i + 1 < path_.size();
         // Appended piece by piece (GCC 12 warns falsely on chains of std::string operator+).
-        p.append("[").append(std::to_string(inner ? index_[i] - 1 : index_[i])).append("]");
+        piece.append("[").append(std::to_string(inner ? index_[i] - 1 : index_[i])).append("]");
       } else if (!path_[i].empty()) {
-        if (!p.empty()) p += ".";
-        p += printable(path_[i], 40);
+        piece = (pieces.empty() ? "" : ".") + printable(path_[i], 40);
       }
+      if (!piece.empty()) pieces.push_back(std::move(piece));
     }
+    std::size_t first = pieces.size();
+    std::size_t bytes = 0;
+    while (first > 0 && (first == pieces.size() || bytes + pieces[first - 1].size() <= kMaxPathBytes)) {
+      bytes += pieces[--first].size();
+    }
+    std::string p = first > 0 ? "..." : "";
+    if (first > 0 && first < pieces.size() && pieces[first].front() == '.') pieces[first].erase(0, 1);
+    for (std::size_t i = first; i < pieces.size(); ++i) p += pieces[i];
     return p;
   }
 

@@ -117,6 +117,21 @@ TEST_CASE("parse_json_document: nesting is bounded, however deep the file", "[js
   CHECK_THAT(error_of(objects), Catch::StartsWith("k.k.k.") && Catch::EndsWith("expected at most 32 levels of nesting, got more"));
 }
 
+TEST_CASE("parse_json_document: a deep path of long keys keeps its innermost levels within 200 bytes",
+          "[json_document]") {
+  // 31 levels of 40-character keys (kkk...k00 to kkk...k30) and a syntax error inside the last (the fuzzer's
+  // message of 1232 characters). Each level takes 41 bytes with its '.': the last four (164 bytes) fit in 200,
+  // the fifth (205) does not, so the path is "..." and levels 27 to 30.
+  const auto key = [](int i) { return std::string(38, 'k') + (i < 10 ? "0" : "") + std::to_string(i); };
+  std::string text;
+  for (int i = 0; i <= 30; ++i) text += "{\"" + key(i) + "\": ";
+  text += "1e}";
+  const std::string m = error_of(text);
+  CHECK(one_line(m));
+  CHECK(m.rfind("..." + key(27) + "." + key(28) + "." + key(29) + "." + key(30) + ": expected valid JSON", 0) == 0);
+  CHECK(m.size() < 400);
+}
+
 TEST_CASE("parse_json_document: key paths through arrays", "[json_document]") {
   CHECK(error_of(R"({"a": [0, [1, 2, 1e400]]})") ==
         "a[1][2]: expected a number, got 1e400, beyond the range of a double (1.8e308)");
