@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: installs what is missing, builds (Release, warnings as errors) and runs ctest.
 # Usage: scripts/test.sh [--sanitize] [--viewer]
-#   --sanitize  the same in build-asan/ with AddressSanitizer and UndefinedBehaviorSanitizer (at -O1), without the
+#   --sanitize  the same in build-asan/ with AddressSanitizer and UndefinedBehaviorSanitizer (at -O0), without the
 #               replay viewer's browser tests (ctest label viewer: they test the page, not the C++) unless --viewer
 #               is given too, and without the build-only checks (headers alone, packaging)
 #   --viewer    also installs what the viewer's browser tests need (scripts/install-deps.sh --viewer: Chromium,
@@ -25,10 +25,11 @@ options=(-DCMAKE_BUILD_TYPE=Release)
 ctest_options=()
 if [[ $sanitize -eq 1 ]]; then
   build="$root/build-asan"
-  # -O1 and line tables only (-g1): the sanitizers' stack traces keep their files and lines, and the build is
-  # much shorter than at -O2 -g (CI's budget). No headers-alone or packaging checks (EMBEVO_BUILD_CHECKS=OFF): they test
-  # how the code builds, which the Release build has just checked.
-  options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DEMBEVO_SANITIZE=ON
+  # -O0 and line tables only (-g1): the sanitizers' stack traces keep their files and lines, and CI's budget
+  # holds. Measured on 2 cores: build and tests 542 + 278 s at -O0 -g1, 845 + 121 s at -O1 -g1; the build alone
+  # took about 21 min at -O2 -g with the build-only checks. Those checks (EMBEVO_BUILD_CHECKS=OFF: headers
+  # alone, packaging) test how the code builds, which the Release stage has just checked.
+  options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O0 -g1 -DNDEBUG" -DEMBEVO_SANITIZE=ON
     -DEMBEVO_BUILD_CHECKS=OFF)
   [[ $viewer -eq 1 ]] || ctest_options=(-LE viewer)
 fi

@@ -103,7 +103,7 @@ if(EMBEVO_HAVE_MARCH_HASWELL AND embevo_cpu_has_fma)
     target_include_directories(math_fingerprint_contracted PRIVATE ${PROJECT_SOURCE_DIR}/include)
     target_compile_features(math_fingerprint_contracted PRIVATE cxx_std_20)
     target_link_libraries(math_fingerprint_contracted PRIVATE embevo_settings)
-    # -O2 whatever the build type: GCC fuses only when optimizing that far (the sanitizer stage builds at -O1).
+    # -O2 whatever the build type: GCC fuses only when optimizing (the sanitizer stage builds at -O0).
     target_compile_options(math_fingerprint_contracted PRIVATE -O2 -march=haswell -ffp-contract=fast)
     add_test(NAME test_math_contraction_changes_bits COMMAND ${CMAKE_COMMAND}
       -DFIRST=$<TARGET_FILE:math_fingerprint> -DSECOND=$<TARGET_FILE:math_fingerprint_contracted>
