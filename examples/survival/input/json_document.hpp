@@ -131,7 +131,8 @@ class CheckedJsonBuilder {
         // Appended piece by piece (GCC 12 warns falsely on chains of std::string operator+).
         piece.append("[").append(std::to_string(inner ? index_[i] - 1 : index_[i])).append("]");
       } else if (!path_[i].empty()) {
-        piece = (pieces.empty() ? "" : ".") + printable(path_[i], 40);
+        if (!pieces.empty()) piece = ".";
+        piece.append(printable(path_[i], 40));
       }
       if (!piece.empty()) pieces.push_back(std::move(piece));
     }
