@@ -77,6 +77,14 @@ add_test(NAME packaging_fetchcontent COMMAND ${CMAKE_CTEST_COMMAND}
   --build-and-test ${consumer_dir} ${pkg_dir}/fetchcontent --build-generator ${CMAKE_GENERATOR}
   --build-options -DEMBEVO_CONSUME=fetchcontent -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
   --test-command consumer)
+# Three clients written from the docs alone against the installed package (tests/clients: a custom world under
+# the scheduler, Mountain Car, a naive Algorithm 3 beside SarsaLambda), built in Release whatever this build is
+# (they are programs of a user's, timed in seconds) and run by that project's own ctest.
+add_test(NAME packaging_clients COMMAND ${CMAKE_CTEST_COMMAND}
+  --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/clients ${pkg_dir}/clients --build-generator ${CMAKE_GENERATOR}
+  --build-options -DCMAKE_BUILD_TYPE=Release -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DCMAKE_PREFIX_PATH=${pkg_dir}/prefix
+  --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
+set_tests_properties(packaging_clients PROPERTIES FIXTURES_REQUIRED embevo_installed)
 set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
 set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)
 
