@@ -18,7 +18,7 @@ target_link_libraries(embevo_catch_main PUBLIC Threads::Threads CLI11::CLI11)
 # (and tests/survival/... the survival example's headers). Each file is its own executable and ctest test.
 file(GLOB_RECURSE EMBEVO_TEST_SOURCES CONFIGURE_DEPENDS
   RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
-list(FILTER EMBEVO_TEST_SOURCES EXCLUDE REGEX "^(packaging|support|fuzz)/|/golden/|^survival/programs/")
+list(FILTER EMBEVO_TEST_SOURCES EXCLUDE REGEX "^(packaging|support|fuzz|clients)/|/golden/|^survival/programs/")
 foreach(source IN LISTS EMBEVO_TEST_SOURCES)
   string(REGEX REPLACE "\\.cpp$" "" name ${source})
   string(REPLACE "/" "_" name "test_${name}")
@@ -78,6 +78,14 @@ if(EMBEVO_BUILD_CHECKS)
     --build-and-test ${consumer_dir} ${pkg_dir}/fetchcontent --build-generator ${CMAKE_GENERATOR}
     --build-options -DEMBEVO_CONSUME=fetchcontent -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DEMBEVO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     --test-command consumer)
+  # Three clients written from the docs alone against the installed package (tests/clients: a custom world under
+  # the scheduler, Mountain Car, a naive Algorithm 3 beside SarsaLambda), built in Release whatever this build is
+  # (they are programs of a user's, timed in seconds) and run by that project's own ctest.
+  add_test(NAME packaging_clients COMMAND ${CMAKE_CTEST_COMMAND}
+    --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/clients ${pkg_dir}/clients --build-generator ${CMAKE_GENERATOR}
+    --build-options -DCMAKE_BUILD_TYPE=Release -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON -DCMAKE_PREFIX_PATH=${pkg_dir}/prefix
+    --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
+  set_tests_properties(packaging_clients PROPERTIES FIXTURES_REQUIRED embevo_installed)
   set_tests_properties(packaging_install PROPERTIES FIXTURES_SETUP embevo_installed)
   set_tests_properties(packaging_find_package PROPERTIES FIXTURES_REQUIRED embevo_installed)
 endif()
