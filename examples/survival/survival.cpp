@@ -1,6 +1,7 @@
 // survival: embodied evolution of the learning ability on the Cyber Rodent survival task (Sections 2-4), with
 // the paper's embodied selection or the centralized baseline (Section 3.6). Writes config.json,
-// generations.csv, populations/ and summary.json into --out (docs/OUTPUTS.md).
+// generations.csv, populations/, runs/ (each run's part, as it finishes) and summary.json into --out
+// (docs/OUTPUTS.md).
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/command_line.hpp"
 #include "survival/experiment/evolution_run.hpp"
@@ -30,27 +31,6 @@
 #include <system_error>
 #include <utility>
 #include <vector>
-
-namespace {
-
-nlohmann::ordered_json final_figures(const survival::RunResult& r) {
-  nlohmann::ordered_json j;
-  if (r.rows.empty()) return j;
-  const auto& last = r.rows.back();
-  j["generation"] = last.generation;
-  j["reproductive_matings_mean"] = last.reproductive_matings.mean;
-  j["matings_mean"] = last.matings.mean;
-  j["batteries_mean"] = last.batteries.mean;
-  j["alive_fraction"] = last.alive_fraction;
-  j["alpha_mean"] = last.alpha.mean;
-  j["gamma_mean"] = last.gamma.mean;
-  j["lambda_mean"] = last.lambda.mean;
-  j["tau_mean"] = last.tau.mean;
-  j["tau_median"] = last.tau_median;
-  return j;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   return survival::run_program("survival", [&](survival::ProgramState& state) {
@@ -106,6 +86,7 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const auto results = survival::run_jobs(jobs, config.run.threads, cli.quiet(), [&](const survival::RunResult& r) {
       survival::write_populations(out.path(), r, layout);
+      survival::write_run_files(out.path(), r);  // last: the run is whole once its runs/*.json exists
     });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -117,8 +98,7 @@ int main(int argc, char** argv) {
       survival::append_generation_rows(csv, r);
       agent_steps += r.agent_steps;
       by_selection[r.selection].push_back(&r);
-      runs.push_back({{"selection", r.selection}, {"run", r.run}, {"seed", r.seed}, {"agent_steps", r.agent_steps},
-                      {"wall_seconds", r.wall_seconds}, {"final", final_figures(r)}});
+      runs.push_back(survival::run_summary_json(r));
     }
     survival::write_file_atomically(out / "generations.csv", csv);
 

@@ -6,6 +6,8 @@
 #                 Requires exit code 0 and every file of EXPECT_FILES (relative to OUT) to exist.
 #   MODE=compare  Requires folders A and B to hold byte-identical copies of every file of FILES and of every
 #                 populations/*.json, the same population file names in both, EXPECT_POPULATIONS of them.
+#   MODE=runs     Requires OUT/runs/ to hold EXPECT_RUNS pairs SEL_runRRR.csv + .json, each .csv with the header
+#                 of OUT/generations.csv, and their rows together to be generations.csv's rows (each once).
 #   MODE=csv      Requires FILE to start with the line HEADER_PREFIX... and to have LINES lines in all.
 #   MODE=golden   Requires every file of FILES in OUT to be byte-identical to its copy in GOLDEN; with the
 #                 environment variable EMBEVO_UPDATE_GOLDEN set, copies them to GOLDEN instead (after a deliberate
@@ -96,6 +98,35 @@ elseif(MODE STREQUAL "golden")
     endif()
   endforeach()
   message(STATUS "identical to the golden files: ${files}")
+
+elseif(MODE STREQUAL "runs")
+  require_defined(OUT EXPECT_RUNS)
+  file(STRINGS "${OUT}/generations.csv" all)
+  list(POP_FRONT all header)
+  file(GLOB parts "${OUT}/runs/*.csv")
+  list(LENGTH parts count)
+  if(NOT count EQUAL EXPECT_RUNS)
+    message(FATAL_ERROR "${count} run files in ${OUT}/runs, expected ${EXPECT_RUNS}: ${parts}")
+  endif()
+  set(rows "")
+  foreach(part IN LISTS parts)
+    string(REGEX REPLACE "\\.csv$" ".json" summary "${part}")
+    if(NOT EXISTS "${summary}")
+      message(FATAL_ERROR "missing ${summary}")
+    endif()
+    file(STRINGS "${part}" lines)
+    list(POP_FRONT lines first)
+    if(NOT first STREQUAL header)
+      message(FATAL_ERROR "${part}: header \"${first}\" is not generations.csv's")
+    endif()
+    list(APPEND rows ${lines})
+  endforeach()
+  list(SORT rows)
+  list(SORT all)
+  if(NOT rows STREQUAL all)
+    message(FATAL_ERROR "the rows of ${OUT}/runs/*.csv are not those of generations.csv")
+  endif()
+  message(STATUS "runs/: ${count} runs, their rows those of generations.csv")
 
 elseif(MODE STREQUAL "csv")
   require_defined(FILE LINES HEADER_PREFIX)

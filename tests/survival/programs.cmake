@@ -26,7 +26,7 @@ function(embevo_add_survival_program_tests)
       COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:survival>"
         "-DARGS=${tiny}|--threads|${threads}|--out|${dir}/threads${threads}"
         "-DCLEAN=${dir}/threads${threads}" "-DOUT=${dir}/threads${threads}"
-        "-DEXPECT_FILES=config.json|generations.csv|summary.json"
+        "-DEXPECT_FILES=config.json|generations.csv|summary.json|runs/embodied_run000.csv|runs/embodied_run001.csv|runs/centralized_run000.csv|runs/centralized_run001.csv|runs/embodied_run000.json|runs/embodied_run001.json|runs/centralized_run000.json|runs/centralized_run001.json"
         -P ${script})
     set_tests_properties(survival_program_threads${threads} PROPERTIES FIXTURES_SETUP survival_program_out${threads})
   endforeach()
@@ -36,13 +36,18 @@ function(embevo_add_survival_program_tests)
   # generation; 2: the last) = 8 population files. config.json is compared in a test of its own.
   add_test(NAME survival_program_outputs_do_not_depend_on_threads
     COMMAND ${CMAKE_COMMAND} -DMODE=compare "-DA=${dir}/threads1" "-DB=${dir}/threads2"
-      "-DFILES=generations.csv" -DEXPECT_POPULATIONS=8 -P ${script})
+      "-DFILES=generations.csv|runs/embodied_run000.csv|runs/embodied_run001.csv|runs/centralized_run000.csv|runs/centralized_run001.csv" -DEXPECT_POPULATIONS=8 -P ${script})
   add_test(NAME survival_program_config_json_does_not_depend_on_threads
     COMMAND ${CMAKE_COMMAND} -DMODE=compare "-DA=${dir}/threads1" "-DB=${dir}/threads2"
       "-DFILES=config.json" -DEXPECT_POPULATIONS=8 -P ${script})
   set_tests_properties(survival_program_outputs_do_not_depend_on_threads
     survival_program_config_json_does_not_depend_on_threads PROPERTIES
     FIXTURES_REQUIRED "survival_program_out1;survival_program_out2")
+  # Each finished run's runs/SEL_runRRR.csv holds its rows of generations.csv: together, every row once.
+  add_test(NAME survival_program_runs_make_up_generations_csv
+    COMMAND ${CMAKE_COMMAND} -DMODE=runs "-DOUT=${dir}/threads2" -DEXPECT_RUNS=4 -P ${script})
+  set_tests_properties(survival_program_runs_make_up_generations_csv PROPERTIES
+    FIXTURES_REQUIRED survival_program_out2)
 
   # The written config.json is a valid --config file that reproduces the run: the same rows and populations.
   add_test(NAME survival_program_config_json_reproduces_the_run

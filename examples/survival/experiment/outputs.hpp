@@ -1,5 +1,5 @@
 // The files a survival run writes (formats in docs/OUTPUTS.md): generations.csv, populations/*.json,
-// summary.json, config.json. Each is built in memory and written whole (write_file_atomically). Numbers are
+// runs/*.csv and runs/*.json (each run's part, written as the run finishes), summary.json, config.json. Each is built in memory and written whole (write_file_atomically). Numbers are
 // printed with a fixed format so that the same run gives byte-identical files.
 #pragma once
 
@@ -84,6 +84,50 @@ inline void write_populations(const std::filesystem::path& out, const RunResult&
   for (const auto& p : result.populations) {
     write_file_atomically(dir / population_file_name(result, p.generation), population_json(p, result, layout));
   }
+}
+
+// A run's entry of summary.json: its scheme, index, seed, agent-steps, wall time and the last generation's
+// figures.
+inline nlohmann::ordered_json run_summary_json(const RunResult& r) {
+  nlohmann::ordered_json last;
+  if (!r.rows.empty()) {
+    const GenerationRow& row = r.rows.back();
+    last["generation"] = row.generation;
+    last["reproductive_matings_mean"] = row.reproductive_matings.mean;
+    last["matings_mean"] = row.matings.mean;
+    last["batteries_mean"] = row.batteries.mean;
+    last["alive_fraction"] = row.alive_fraction;
+    last["alpha_mean"] = row.alpha.mean;
+    last["gamma_mean"] = row.gamma.mean;
+    last["lambda_mean"] = row.lambda.mean;
+    last["tau_mean"] = row.tau.mean;
+    last["tau_median"] = row.tau_median;
+  }
+  return {{"selection", r.selection}, {"run", r.run},         {"seed", r.seed},
+          {"agent_steps", r.agent_steps}, {"wall_seconds", r.wall_seconds}, {"final", last}};
+}
+
+// "SEL_runRRR", the name of a run's files under runs/.
+inline std::string run_file_stem(const RunResult& result) {
+  char name[80];
+  std::snprintf(name, sizeof name, "%s_run%03d", result.selection.c_str(), result.run);
+  return name;
+}
+
+// A finished run's own part of the job, written as soon as the run ends, so that a job killed later keeps it:
+// runs/SEL_runRRR.csv (its rows of generations.csv, with the header) and then runs/SEL_runRRR.json (its entry of
+// summary.json). The .json is written last: a run whose .json exists has all its files (these and its
+// populations, written before). Each file whole and durable (write_file_atomically).
+inline void write_run_files(const std::filesystem::path& out, const RunResult& result) {
+  const auto dir = out / "runs";
+  std::error_code error;
+  if (std::filesystem::create_directory(dir, error)) sync_folder(out);
+  if (error) throw OutputError(printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
+  std::string csv = generations_csv_header();
+  append_generation_rows(csv, result);
+  const std::string stem = run_file_stem(result);
+  write_file_atomically(dir / (stem + ".csv"), csv);
+  write_file_atomically(dir / (stem + ".json"), run_summary_json(result).dump(2) + "\n");
 }
 
 inline std::string config_json(SurvivalConfig config) {

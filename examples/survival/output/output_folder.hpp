@@ -47,12 +47,13 @@ inline bool is_known_output(const std::filesystem::directory_entry& entry, int d
   const bool folder = entry.is_directory(error) && !entry.is_symlink(error);
   if (is_temporary_name(name) && !folder) return true;
   if (depth == 0) {
-    if (folder) return name == "populations" || name == "analysis" || name == "figures";
+    if (folder) return name == "populations" || name == "runs" || name == "analysis" || name == "figures";
     return std::find(files.begin(), files.end(), name) != files.end() || ends_with(name, ".replay") ||
            ends_with(name, ".replay.gz");  // a --record file written into the folder
   }
   if (folder) return false;
   if (parent == "populations") return ends_with(name, ".json");
+  if (parent == "runs") return ends_with(name, ".json") || ends_with(name, ".csv");
   if (parent == "analysis") return ends_with(name, ".csv");
   return ends_with(name, ".png") || ends_with(name, ".pdf") || ends_with(name, ".svg");  // figures
 }

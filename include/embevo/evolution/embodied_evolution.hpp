@@ -96,7 +96,9 @@ class EmbodiedEvolution {
   // Draws the initial genotypes (Algorithm 1 line 1) from the global stream, allocates N_sub x N_va agents
   // with world.make_agent({r, n}) (robot-major: robot 0's agents 0..N_va-1 first) and starts generation 0 in every
   // robot (world.begin_generation(r, 0) if the world has it, then begin_lifetime for each agent). The engines come
-  // from `seed` in the scheduler's own stream domains (streams.hpp). The world must outlive the scheduler. Throws
+  // from `seed` as streams.hpp names them (robot r's: derive_seed(seed, r), as a world's own per-robot streams
+  // would be if given the same seed: give the world another). The scheduler keeps a pointer to the world (it
+  // must outlive the scheduler) and its own copy of the layout. Throws
   // InvalidField (a std::invalid_argument, config.hpp) for an invalid configuration:
   // validate(config, world.num_robots(), layout.size()).
   EmbodiedEvolution(World& world, GenotypeLayout layout, EmbodiedEvolutionConfig config, std::uint64_t seed,

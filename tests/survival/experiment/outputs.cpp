@@ -1,5 +1,5 @@
 // The files a survival run writes (examples/survival/experiment/outputs.hpp; formats in docs/OUTPUTS.md):
-// generations.csv, populations/*.json (and reading them back), config.json. The file writer itself is tested in
+// generations.csv, populations/*.json (and reading them back), runs/*.csv and runs/*.json, config.json. The file writer itself is tested in
 // tests/survival/output/atomic_file.cpp.
 #include "survival/experiment/outputs.hpp"
 
@@ -238,6 +238,48 @@ TEST_CASE("write_populations: one file per saved generation under populations/",
     const std::string text = read_input_file(dir.path / "populations" / population_file_name(r, p.generation));
     CHECK(text == population_json(p, r, layout));
   }
+}
+
+TEST_CASE("write_run_files: a run's rows and summary entry under runs/, the .json last", "[outputs]") {
+  const ScratchDir dir("runs");
+  RunResult r;
+  r.run = 7;
+  r.selection = "centralized";
+  r.seed = 12345;
+  r.agent_steps = 600;
+  r.wall_seconds = 0.5;
+  GenerationRow row;
+  row.generation = 3;
+  row.agents = 12;
+  row.reproductive_matings.mean = 1.5;
+  row.batteries.mean = 20.25;
+  row.alive_fraction = 0.75;
+  row.tau_median = 0.125;
+  row.agent_steps = 600;
+  r.rows = {row};
+  write_run_files(dir.path, r);
+  CHECK(names_in(dir.path / "runs") == std::vector<std::string>{"centralized_run007.csv", "centralized_run007.json"});
+  // The .csv: generations.csv's header and this run's one row.
+  const std::string csv = read_input_file(dir.path / "runs" / "centralized_run007.csv");
+  std::string expected = generations_csv_header();
+  append_generation_rows(expected, r);
+  CHECK(csv == expected);
+  CHECK_THAT(csv, Catch::Contains("\n7,centralized,3,12,1.5,0,0,0,20.25,0,0.75,"));
+  // The .json: the run's entry of summary.json, by hand.
+  const auto j = nlohmann::json::parse(read_input_file(dir.path / "runs" / "centralized_run007.json"));
+  CHECK(j["selection"] == "centralized");
+  CHECK(j["run"] == 7);
+  CHECK(j["seed"] == 12345);
+  CHECK(j["agent_steps"] == 600);
+  CHECK(j["wall_seconds"] == 0.5);
+  CHECK(j["final"]["generation"] == 3);
+  CHECK(j["final"]["batteries_mean"] == 20.25);
+  CHECK(j["final"]["tau_median"] == 0.125);
+  // A run without rows (none finished) has a null "final".
+  r.rows.clear();
+  r.run = 8;
+  write_run_files(dir.path, r);
+  CHECK(nlohmann::json::parse(read_input_file(dir.path / "runs" / "centralized_run008.json"))["final"].is_null());
 }
 
 TEST_CASE("config.json: the resolved configuration, readable as a --config file", "[outputs]") {

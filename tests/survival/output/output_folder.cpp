@@ -52,6 +52,9 @@ TEST_CASE("OutputFolder: a folder that holds files is refused, naming what it ho
   SECTION("--force empties a folder of embevo outputs") {
     std::filesystem::create_directory(dir.path / "populations");
     (void)dir.file("populations/embodied_run000_gen0001.json", "{}");
+    std::filesystem::create_directory(dir.path / "runs");
+    (void)dir.file("runs/embodied_run000.csv", "run\n");
+    (void)dir.file("runs/embodied_run000.json", "{}");
     (void)dir.file("summary.json.tmp.99999999.0", "");
     {
       const OutputFolder out = OutputFolder::open(dir.path, ExistingOutput::replace);
@@ -66,6 +69,10 @@ TEST_CASE("OutputFolder: a folder that holds files is refused, naming what it ho
     std::filesystem::remove(dir.path / "notes.txt");
     (void)dir.file("populations/keep.txt", "mine");
     CHECK_THAT(error_of(dir.path, ExistingOutput::replace), Catch::Contains("\"populations/keep.txt\""));
+    std::filesystem::remove(dir.path / "populations/keep.txt");
+    std::filesystem::create_directory(dir.path / "runs");
+    (void)dir.file("runs/notes.md", "mine");
+    CHECK_THAT(error_of(dir.path, ExistingOutput::replace), Catch::Contains("\"runs/notes.md\""));
     CHECK(std::filesystem::exists(dir.path / "config.json"));
   }
 }
