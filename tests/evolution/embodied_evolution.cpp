@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <type_traits>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -973,4 +974,23 @@ struct PinnedWorld {
 TEST_CASE("the EmbodiedWorld concept requires a movable Agent") {
   STATIC_REQUIRE(embevo::EmbodiedWorld<mock::World>);
   STATIC_REQUIRE_FALSE(embevo::EmbodiedWorld<PinnedWorld>);
+}
+
+TEST_CASE("an observer without a placeholder ReprodCond(): the default Eq. 11, the observer's type deduced") {
+  mock::World world(2);
+  auto c = small_config();
+  c.generations = 2;
+  int summaries = 0;
+  auto observer = embevo::make_observer([](const AgentRecord&) {}, [&](const GenerationSummary&) { ++summaries; });
+  EmbodiedEvolution evo(world, small_layout(), c, 3, observer);
+  STATIC_REQUIRE(std::is_same_v<std::remove_cvref_t<decltype(evo.reproduction())>,
+                                embevo::EnergyProportionalReproduction>);
+  (void)evo.run();
+  CHECK(summaries == 2);  // generations 0 and 1
+  // The same run as with the condition given explicitly: the same final population.
+  mock::World world2(2);
+  EmbodiedEvolution explicit_evo(world2, small_layout(), c, 3, embevo::EnergyProportionalReproduction{}, observer);
+  (void)explicit_evo.run();
+  CHECK(std::equal(evo.final_population().begin(), evo.final_population().end(),
+                   explicit_evo.final_population().begin(), explicit_evo.final_population().end()));
 }

@@ -57,6 +57,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstddef>
+#include <concepts>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -138,6 +139,13 @@ class EmbodiedEvolution {
       start_generation(r);
     }
   }
+
+  // The same with the default ReprodCond() (Eq. 11) and an observer: no placeholder for the reproduction
+  // condition. `EmbodiedEvolution evo(world, layout, config, seed, observer)` deduces the observer's type.
+  EmbodiedEvolution(World& world, GenotypeLayout layout, EmbodiedEvolutionConfig config, std::uint64_t seed,
+                    Observer observer)
+    requires(!std::same_as<Observer, Reproduction>)
+      : EmbodiedEvolution(world, std::move(layout), std::move(config), seed, Reproduction{}, std::move(observer)) {}
 
   // Replaces the initial genotypes (Algorithm 1 line 1) with given ones, robot-major (robot r's agents are
   // population[r * N_va .. (r + 1) * N_va)), and restarts generation 0 in every robot. Only before the first
