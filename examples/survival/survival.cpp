@@ -28,6 +28,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -58,8 +59,8 @@ int main(int argc, char** argv) {
     survival::RunJob* recorded = nullptr;
     if (record.enabled()) {
       for (auto& job : jobs) {
-        const bool embodied = job.config.evolution.selection == embevo::SelectionScheme::embodied;
-        if (job.run == record.run && (embodied ? "embodied" : "centralized") == record.selection) recorded = &job;
+        const std::string_view selection = embevo::selection_scheme_name(job.config.evolution.selection);
+        if (job.run == record.run && selection == record.selection) recorded = &job;
       }
       if (recorded == nullptr) throw std::logic_error("survival: the recorded run is not among the jobs");
       replay.emplace(record, recorded->config);

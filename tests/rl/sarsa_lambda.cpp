@@ -292,6 +292,25 @@ TEST_CASE("shaping: Phi(s) is subtracted on line 15 and gamma*Phi(s') added on l
   check_matrix(learner, true, {{{0.196, 0}, {0.196, 0}, {0, -0.168}, {0, -0.168}}});
 }
 
+TEST_CASE("without shaping: restart(s, rng) and end_step(r, s', rng) are Phi = 0") {
+  // r = 1 on the first step, then 0; 4 features, N_t = 2, alpha = 0.4, gamma = 0.5, lambda = 0. Scripted actions.
+  // Step 1: delta = 1 - 0 - 0 + 0.5 * (0 + 0) = 1, Theta(0,0) = Theta(1,0) = 0.4 * 1 / 2 = 0.2.
+  // Step 2 (restart at s1, a = 1; the traces cleared): delta = 0 - 0 + 0.5 * Q(s0,0) = 0.5 * 0.4 = 0.2,
+  // Theta(2,1) = Theta(3,1) = 0.4 * 0.2 / 2 = 0.04. Actions: 0 at s0, 1 at s1 (end_step), 1 (restart), 0.
+  Small learner(4, TraceKind::replacing_with_clearing, ScriptedPolicy{{0, 1, 1, 0}, 0, {}});
+  learner.set_rates({0.4, 0.5, 0.0});
+  Rng rng(2);
+  const auto s0 = features<2>({0, 1});
+  const auto s1 = features<2>({2, 3});
+  CHECK(learner.restart(s0, rng) == 0);
+  learner.end_step(1.0, s1, rng);
+  CHECK(learner.potential() == 0.0);
+  check_matrix(learner, true, {{{0.2, 0}, {0.2, 0}, {0, 0}, {0, 0}}});
+  CHECK(learner.restart(s1, rng) == 1);
+  learner.end_step(0.0, s0, rng);
+  check_matrix(learner, true, {{{0.2, 0}, {0.2, 0}, {0, 0.04}, {0, 0.04}}});
+}
+
 TEST_CASE("line 23 divides by N_t even when a special state activates one feature") {
   // N_t = 3, special states {5} and {6}; α = 0.6, γ = 0: δ = 1 − 0 = 1, Θ(5,a) = 0.6·1/3 = 0.2 (not 0.6).
   SarsaLambda<2, 3, ScriptedPolicy> learner(7, TraceKind::replacing_with_clearing, ScriptedPolicy{{1, 0}, 0, {}});

@@ -34,7 +34,7 @@ inline std::vector<RunJob> make_jobs(const SurvivalConfig& base, const std::vect
   std::vector<RunJob> jobs;
   for (const auto& s : selections) {
     SurvivalConfig c = base;
-    c.evolution.selection = s == "embodied" ? embevo::SelectionScheme::embodied : embevo::SelectionScheme::centralized;
+    c.evolution.selection = embevo::selection_scheme_from_name(s);
     for (int run = 0; run < base.run.runs; ++run) jobs.push_back({c, run});
   }
   return jobs;

@@ -7,6 +7,8 @@
 #include "survival/input/text.hpp"
 #include "survival/replay/replay_request.hpp"
 
+#include <embevo/evolution/config.hpp>
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -118,7 +120,7 @@ inline void define_replay_options(const std::string& program, CommandLine& cli, 
 inline std::vector<std::string> survival_selections(const ProgramOptions& o, const SurvivalConfig& config) {
   if (o.selection == "both") return {"embodied", "centralized"};
   if (!o.selection.empty()) return {o.selection};
-  return {config.evolution.selection == embevo::SelectionScheme::embodied ? "embodied" : "centralized"};
+  return {std::string(embevo::selection_scheme_name(config.evolution.selection))};
 }
 
 // survival's and transfer's replay (--record*), settled and checked against the resolved `config` and the

@@ -9,6 +9,7 @@
 #include "survival/input/json_document.hpp"
 #include "survival/input/read_file.hpp"
 
+#include <embevo/evolution/config.hpp>
 #include <embevo/evolution/genotype.hpp>
 
 #include <nlohmann/json.hpp>
@@ -69,8 +70,11 @@ inline PopulationFile read_population_file(const std::filesystem::path& file, co
   if (!j.is_object()) throw ConfigError("", "expected a population file (a JSON object), got " + describe_json_value(j), name);
   PopulationFile p;
   const nlohmann::json& selection = detail::member(j, "selection", "", name);
-  if (!selection.is_string() || (selection.get_ref<const std::string&>() != "embodied" &&
-                                 selection.get_ref<const std::string&>() != "centralized")) {
+  const auto known = [](const std::string& text) {
+    return text == embevo::selection_scheme_name(embevo::SelectionScheme::embodied) ||
+           text == embevo::selection_scheme_name(embevo::SelectionScheme::centralized);
+  };
+  if (!selection.is_string() || !known(selection.get_ref<const std::string&>())) {
     throw ConfigError("selection", "expected \"embodied\" or \"centralized\", got " + describe_json_value(selection), name);
   }
   p.selection = selection.get<std::string>();

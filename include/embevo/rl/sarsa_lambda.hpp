@@ -183,6 +183,12 @@ class SarsaLambda {
     return action_;                                     // line 14: the caller executes a
   }
 
+  // restart without shaping (plain Sarsa(lambda), Φ ≡ 0): restart(current, 0.0, rng).
+  template <RandomEngine64 G>
+  int restart(const Features& current, G& rng) noexcept {
+    return restart(current, 0.0, rng);
+  }
+
   // Lines 8-13 when the same module continues (m = m_old): the s and a of the previous end_step (lines 16-19) are
   // used, so nothing is observed or drawn. Returns a (line 14). Only after an end_step.
   int continue_step() noexcept {
@@ -226,6 +232,12 @@ class SarsaLambda {
       update_weights(delta, active);                              // lines 21-23
     }
     phase_ = Phase::awaiting_begin;
+  }
+
+  // end_step without shaping (Φ ≡ 0): end_step(reward, next, 0.0, rng).
+  template <RandomEngine64 G>
+  void end_step(double reward, const Features& next, G& rng) noexcept {
+    end_step(reward, next, 0.0, rng);
   }
 
   // A terminal transition for episodic tasks (not used by the survival task): Q(terminal, ·) = 0 and
