@@ -68,15 +68,7 @@ int main(int argc, char** argv) {
     }
     const survival::OutputFolder out = survival::OutputFolder::open(cli.out(), cli.existing_output());
     state.started = true;
-    if (record.enabled()) {
-      const auto folder = std::filesystem::path(record.file).parent_path();
-      std::error_code error;
-      if (!folder.empty()) std::filesystem::create_directories(folder, error);
-      if (error) {
-        throw survival::OutputError(survival::printable(folder.string(), 300) + ": cannot create the replay's folder (" +
-                                    error.message() + ")");
-      }
-    }
+    survival::create_replay_folder(record);
     // run.threads does not change any result, so config.json records the default (summary.json has the count):
     // the same run gives the same config.json whatever --threads is.
     survival::SurvivalConfig written = jobs.front().config;

@@ -237,15 +237,7 @@ int main(int argc, char** argv) {
     survival::SurvivalConfig written = config;
     written.run.threads = survival::RunConfig{}.threads;
     survival::write_file_atomically(out / "config.json", survival::config_json(written));
-    if (record.enabled()) {
-      const auto folder = std::filesystem::path(record.file).parent_path();
-      std::error_code error;
-      if (!folder.empty()) std::filesystem::create_directories(folder, error);
-      if (error) {
-        throw survival::OutputError(survival::printable(folder.string(), 300) + ": cannot create the replay's folder (" +
-                                    error.message() + ")");
-      }
-    }
+    survival::create_replay_folder(record);
     const auto start = std::chrono::steady_clock::now();
     std::vector<TransferRun> runs(static_cast<std::size_t>(config.run.runs));
     std::atomic<int> next{0};

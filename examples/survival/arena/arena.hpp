@@ -74,6 +74,16 @@ class Arena {
     sense();
   }
 
+  // Every check the constructor makes of `setup` before it places anything: the arena, robot, vision, infrared
+  // and battery parameters, the robot count and the packs' room. Throws std::invalid_argument naming the first
+  // invalid parameter. (Whether a placement finds free positions depends on the draws: config validation's
+  // area rule keeps that likely.)
+  static void validate(const ArenaSetup& setup) {
+    (void)validated(setup);
+    survival::validate(setup.batteries);
+    check_room_for_packs(setup.batteries, setup.arena);
+  }
+
   [[nodiscard]] const ArenaSetup& setup() const noexcept { return setup_; }
   [[nodiscard]] int num_robots() const noexcept { return num_robots_; }
 
@@ -185,7 +195,7 @@ class Arena {
   static constexpr std::size_t index(int r) noexcept { return static_cast<std::size_t>(r); }
 
   static const ArenaSetup& validated(const ArenaSetup& s) {
-    validate(s.arena, s.robot);
+    survival::validate(s.arena, s.robot);
     survival::validate(s.vision);
     survival::validate(s.infrared);
     if (s.robots < 1 || s.robots > static_cast<int>(kMaxRobots)) {

@@ -48,26 +48,37 @@ struct BatteryConfig {
   int max_placement_tries = 100000;  // rejection-sampling draws before a placement gives up
 };
 
+// Throws std::invalid_argument naming the first invalid parameter of `config`: the count out of
+// [0, kMaxBatteries], a length that is not positive (or, for the margin and clearance, negative), an angle out of
+// (0, pi], no placement tries.
+inline void validate(const BatteryConfig& config) {
+  if (config.count < 0 || config.count > kMaxBatteries)
+    throw std::invalid_argument("BatteryConfig::count must be in [0, " + std::to_string(kMaxBatteries) + "]");
+  if (!(std::isfinite(config.radius) && config.radius > 0.0))
+    throw std::invalid_argument("BatteryConfig::radius must be a positive length (m)");
+  if (!(std::isfinite(config.capture_distance) && config.capture_distance > 0.0))
+    throw std::invalid_argument("BatteryConfig::capture_distance must be a positive length (m)");
+  if (!(config.capture_half_angle > 0.0 && config.capture_half_angle <= std::numbers::pi))
+    throw std::invalid_argument("BatteryConfig::capture_half_angle must be in (0, pi] rad");
+  if (!(std::isfinite(config.wall_margin) && config.wall_margin >= 0.0))
+    throw std::invalid_argument("BatteryConfig::wall_margin must be a non-negative length (m)");
+  if (!(std::isfinite(config.relocation_clearance) && config.relocation_clearance >= 0.0))
+    throw std::invalid_argument("BatteryConfig::relocation_clearance must be a non-negative length (m)");
+  if (config.max_placement_tries < 1)
+    throw std::invalid_argument("BatteryConfig::max_placement_tries must be at least 1");
+}
+
+// Throws std::invalid_argument unless the wall margin leaves room for a pack in `arena`.
+inline void check_room_for_packs(const BatteryConfig& config, const ArenaConfig& arena) {
+  if (!(arena.width > 2.0 * config.wall_margin && arena.height > 2.0 * config.wall_margin))
+    throw std::invalid_argument("BatteryConfig::wall_margin must be less than half the arena's width and height");
+}
+
 class BatteryField {
  public:
   // Throws std::invalid_argument naming the first invalid parameter. The packs have no positions until
   // place_all() (or set_position()) gives them some.
-  explicit BatteryField(const BatteryConfig& config = {}) : config_(config) {
-    if (config.count < 0 || config.count > kMaxBatteries)
-      throw std::invalid_argument("BatteryConfig::count must be in [0, " + std::to_string(kMaxBatteries) + "]");
-    if (!(std::isfinite(config.radius) && config.radius > 0.0))
-      throw std::invalid_argument("BatteryConfig::radius must be a positive length (m)");
-    if (!(std::isfinite(config.capture_distance) && config.capture_distance > 0.0))
-      throw std::invalid_argument("BatteryConfig::capture_distance must be a positive length (m)");
-    if (!(config.capture_half_angle > 0.0 && config.capture_half_angle <= std::numbers::pi))
-      throw std::invalid_argument("BatteryConfig::capture_half_angle must be in (0, pi] rad");
-    if (!(std::isfinite(config.wall_margin) && config.wall_margin >= 0.0))
-      throw std::invalid_argument("BatteryConfig::wall_margin must be a non-negative length (m)");
-    if (!(std::isfinite(config.relocation_clearance) && config.relocation_clearance >= 0.0))
-      throw std::invalid_argument("BatteryConfig::relocation_clearance must be a non-negative length (m)");
-    if (config.max_placement_tries < 1)
-      throw std::invalid_argument("BatteryConfig::max_placement_tries must be at least 1");
-  }
+  explicit BatteryField(const BatteryConfig& config = {}) : config_(config) { validate(config_); }
 
   [[nodiscard]] const BatteryConfig& config() const noexcept { return config_; }
   [[nodiscard]] int count() const noexcept { return config_.count; }
@@ -179,10 +190,7 @@ class BatteryField {
     return along >= 0.0 || along * along <= cos_window * cos_window * n2;
   }
 
-  void check_arena(const ArenaConfig& arena) const {
-    if (!(arena.width > 2.0 * config_.wall_margin && arena.height > 2.0 * config_.wall_margin))
-      throw std::invalid_argument("BatteryConfig::wall_margin must be less than half the arena's width and height");
-  }
+  void check_arena(const ArenaConfig& arena) const { check_room_for_packs(config_, arena); }
 
   template <embevo::RandomEngine64 G>
   Vec2 draw_free(int battery, int packs_placed, std::span<const Pose> robots, const RobotGeometry& geometry,

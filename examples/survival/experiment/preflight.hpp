@@ -1,14 +1,17 @@
-// The last check before a program writes anything: build what the run builds from its configuration — the
-// world (arena, robots and packs placed, coders, potentials) and the scheduler with all its agents — so that a
-// configuration that validate() let through but the run could not use still fails here, before any output.
-// validate() is meant to make this check redundant; if it ever fires, its message says so.
+// The last check before a program writes anything, made of the components' own public checks and building
+// nothing (no arena is placed, no agent allocated): the world's (SurvivalWorld::validate: the arena, the coders,
+// the potentials, the genotype's segments) and the scheduler's (embevo::validate of EmbodiedEvolutionConfig for
+// the world's robots and the layout's genes). So a configuration that the config reader's validate() let through
+// but a component would refuse still fails here, before any output. validate() is meant to make this check
+// redundant; if it ever fires, its message says so.
 #pragma once
 
 #include "survival/config/config_binder.hpp"
 #include "survival/config/survival_config.hpp"
+#include "survival/task/genotype_layout.hpp"
 #include "survival/task/survival_world.hpp"
 
-#include <embevo/evolution/embodied_evolution.hpp>
+#include <embevo/evolution/config.hpp>
 #include <embevo/evolution/genotype.hpp>
 
 #include <exception>
@@ -17,14 +20,13 @@
 
 namespace survival {
 
-// Builds a world and a scheduler from `config` (with its selection scheme). Throws ConfigError; std::bad_alloc
-// passes through.
+// Runs the world's and the scheduler's checks of `config` (with its selection scheme). Throws ConfigError;
+// std::bad_alloc passes through.
 inline void check_runnable(const SurvivalConfig& config) {
   try {
     const auto layout = survival::paper_genotype_layout(config.genotype);
-    SurvivalWorld world(config, layout, 0);
-    embevo::EmbodiedEvolution<SurvivalWorld> probe(world, layout, config.evolution, 0);
-    (void)probe;
+    SurvivalWorld::validate(config, layout);
+    embevo::validate(config.evolution, config.robots, layout.size());
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const ConfigError&) {

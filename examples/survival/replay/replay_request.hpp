@@ -197,6 +197,19 @@ inline void check_replay_file(const std::string& file, const std::filesystem::pa
   }
 }
 
+// Creates the folder the replay will be written into (nothing when no replay is asked for). Throws OutputError
+// naming the folder.
+inline void create_replay_folder(const ReplayRequest& record) {
+  if (!record.enabled()) return;
+  const auto folder = std::filesystem::path(record.file).parent_path();
+  std::error_code error;
+  if (!folder.empty()) std::filesystem::create_directories(folder, error);
+  if (error) {
+    throw OutputError(printable(folder.string(), 300) + ": cannot create the replay's folder (" + error.message() +
+                      ")");
+  }
+}
+
 // The stretch as the replay's header describes it.
 inline nlohmann::ordered_json stretch_json(const ReplayStretch& s) {
   switch (s.kind) {

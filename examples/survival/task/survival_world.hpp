@@ -51,11 +51,22 @@ class SurvivalWorld {
         traces_(config.learning.traces),
         genes_(layout) {
     survival::validate(config_.encoder);
-    check_segment(genes_.w, kSelectorInputs, "w");
-    check_segment(genes_.v_foraging, foraging_potential_.num_parameters(), "v_foraging");
-    check_segment(genes_.v_mating, mating_potential_.num_parameters(), "v_mating");
+    check_segments(genes_, foraging_potential_.num_parameters(), mating_potential_.num_parameters());
     for (std::size_t a = 0; a < foraging_arcs_.size(); ++a) foraging_arcs_[a] = arc(config_.task.foraging_actions[a]);
     for (std::size_t a = 0; a < mating_arcs_.size(); ++a) mating_arcs_[a] = arc(config_.task.mating_actions[a]);
+  }
+
+  // Every check the constructor makes, without building the arena or any agent: the arena's setup
+  // (Arena::validate), the encoder, both modules' tile coder and potential configurations, and the layout's
+  // segments w, v^1 and v^2 against the selector's inputs and the potentials' parameters. Throws
+  // std::invalid_argument naming the first problem.
+  static void validate(const SurvivalConfig& config, const embevo::GenotypeLayout& layout) {
+    Arena::validate(arena_setup(config));
+    survival::validate(config.encoder);
+    (void)Coder(coder_config(config.learning, 1));
+    (void)Coder(coder_config(config.learning, 2));
+    check_segments(PaperSegments(layout), Potential(potential_config(config.learning, 1)).num_parameters(),
+                   Potential(potential_config(config.learning, 2)).num_parameters());
   }
 
   [[nodiscard]] int num_robots() const noexcept { return arena_.num_robots(); }
@@ -163,6 +174,12 @@ class SurvivalWorld {
     c.selectors = selectors;
     c.specials = 3;
     return c;
+  }
+
+  static void check_segments(const PaperSegments& genes, int foraging_parameters, int mating_parameters) {
+    check_segment(genes.w, kSelectorInputs, "w");
+    check_segment(genes.v_foraging, foraging_parameters, "v_foraging");
+    check_segment(genes.v_mating, mating_parameters, "v_mating");
   }
 
   static void check_segment(const embevo::Segment& s, int expected, const char* name) {

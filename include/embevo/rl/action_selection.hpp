@@ -90,40 +90,13 @@ template <int N>
 
 }  // namespace detail
 
-// argmax_a q(a). Ties are exact equalities of the largest value. Draw rule: if the maximum is unique, nothing
-// is drawn; otherwise, with `count` maxima, k = uniform_below(rng, count) and the k-th maximum in increasing
-// action index is returned (k = 0 is the lowest index).
+// argmax_a q(a) over the allowed actions (at least one; by default all). Ties are exact equalities of the
+// largest value. Draw rule: if the maximum is unique, nothing is drawn; otherwise, with `count` maxima,
+// k = uniform_below(rng, count) and the k-th maximum in increasing action index is returned (k = 0 is the
+// lowest index).
 template <int N, RandomEngine64 G>
   requires(N > 0)
-[[nodiscard]] int greedy_action(const ActionValues<N>& q, G& rng) noexcept {
-  assert(detail::all_finite(q) && "greedy_action: non-finite Q-value");
-  double best = q[0];
-  int best_index = 0;
-  int count = 1;
-  for (int a = 1; a < N; ++a) {
-    if (q[a] > best) {
-      best = q[a];
-      best_index = a;
-      count = 1;
-    } else if (q[a] == best) {
-      ++count;
-    }
-  }
-  if (count == 1) return best_index;
-  auto k = uniform_below(rng, static_cast<std::uint64_t>(count));
-  for (int a = best_index;; ++a) {
-    if (q[a] == best) {
-      if (k == 0) return a;
-      --k;
-    }
-  }
-}
-
-// argmax over the allowed actions (at least one), with greedy_action's draw rule among them: nothing drawn if
-// the maximum is unique, else the k-th allowed maximum in increasing index, k = uniform_below(rng, count).
-template <int N, RandomEngine64 G>
-  requires(N > 0)
-[[nodiscard]] int greedy_action(const ActionValues<N>& q, G& rng, ActionMask allowed) noexcept {
+[[nodiscard]] int greedy_action(const ActionValues<N>& q, G& rng, ActionMask allowed = all_actions) noexcept {
   assert(detail::all_finite(q) && "greedy_action: non-finite Q-value");
   assert(existing_actions<N>(allowed) != 0 && "greedy_action: no action allowed");
   int best_index = -1;

@@ -710,7 +710,7 @@ TEST_CASE("SurvivalWorld: the same seeds give the same run, another seed another
 
 TEST_CASE("SurvivalWorld: invalid configurations are rejected with the parameter's name", "[survival_world]") {
   const auto layout = survival::paper_genotype_layout();
-  const auto message = [&](const SurvivalConfig& c) -> std::string {
+  const auto built = [&](const SurvivalConfig& c) -> std::string {
     try {
       SurvivalWorld world(c, layout, 1);
       (void)world.make_agent({0, 0});
@@ -719,7 +719,19 @@ TEST_CASE("SurvivalWorld: invalid configurations are rejected with the parameter
     }
     return "";
   };
+  // SurvivalWorld::validate makes the same checks without building anything, with the same message.
+  const auto message = [&](const SurvivalConfig& c) -> std::string {
+    std::string checked;
+    try {
+      SurvivalWorld::validate(c, layout);
+    } catch (const std::invalid_argument& e) {
+      checked = e.what();
+    }
+    CHECK(checked == built(c));
+    return checked;
+  };
   SurvivalConfig c;
+  CHECK(message(c).empty());
   c.robots = 0;
   CHECK_THAT(message(c), Catch::Contains("robots"));
   c = SurvivalConfig{};
@@ -729,10 +741,18 @@ TEST_CASE("SurvivalWorld: invalid configurations are rejected with the parameter
   c.vision.face_range = -1.0;
   CHECK_THAT(message(c), Catch::Contains("face_range"));
   c = SurvivalConfig{};
+  c.batteries.radius = 0.0;
+  CHECK_THAT(message(c), Catch::Contains("BatteryConfig::radius"));
+  c = SurvivalConfig{};
+  c.batteries.wall_margin = c.arena.width;  // no room left for a pack
+  CHECK_THAT(message(c), Catch::Contains("wall_margin"));
+  c = SurvivalConfig{};
+  c.learning.angle_tiles = 0;
+  CHECK_THAT(message(c), Catch::Contains("Config::tiles[0]"));
+  c = SurvivalConfig{};
   c.learning.angle_centres = 5;  // 5 x 3 + 3 = 18 potential parameters, the genotype has 15
   CHECK_THAT(message(c), Catch::Contains("v_foraging"));
 }
-
 
 namespace {
 
