@@ -14,3 +14,15 @@ foreach(program survival transfer analyze scene bounds learning_curves config_do
   target_include_directories(${program} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${program} PRIVATE embevo::embevo embevo_settings nlohmann_json::nlohmann_json Threads::Threads CLI11::CLI11)
 endforeach()
+
+# survival over MPI ranks (docs/CLUSTER.md), built when an MPI is found (Debian: openmpi-bin, libopenmpi-dev;
+# scripts/install-deps.sh installs them).
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_executable(survival_mpi survival/survival_mpi.cpp)
+  target_include_directories(survival_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(survival_mpi PRIVATE embevo::embevo embevo_settings nlohmann_json::nlohmann_json Threads::Threads
+    CLI11::CLI11 MPI::MPI_CXX)
+else()
+  message(STATUS "embevo: no MPI found, survival_mpi is not built")
+endif()

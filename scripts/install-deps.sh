@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages, whatever the build needs and is missing. Usage: install-deps.sh [--figures]
-# [--viewer] [--fuzz] [--profile]. The base set includes Debian's python3 (the analysis scripts' tests).
+# [--viewer] [--fuzz] [--profile]. The base set includes Debian's python3 (the analysis scripts' tests) and Open
+# MPI (survival_mpi and its ctest).
 # --figures adds matplotlib for the figure script; --viewer adds what the browser tests of the replay viewer need
 # (tests/viewer): Debian's chromium, Node.js and npm when `node` or `npm` is missing, then the npm packages of
 # tests/viewer/package-lock.json (puppeteer-core, which downloads no browser) with `npm ci`, skipped when
@@ -9,7 +10,7 @@
 # when not root; does nothing when all is there.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-packages=(cmake make g++ libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev python3)
+packages=(cmake make g++ libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev python3 openmpi-bin libopenmpi-dev)
 viewer=0
 for option in "$@"; do
   case "$option" in

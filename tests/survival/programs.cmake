@@ -203,6 +203,32 @@ function(embevo_add_survival_program_tests)
   set_tests_properties(test_survival_programs_bad_inputs PROPERTIES
     ENVIRONMENT "EMBEVO_PROGRAM_DIR=$<TARGET_FILE_DIR:survival>")
 
+  # Scale-out (docs/CLUSTER.md, tests/survival/scale_out.sh): 3 shards merged, and a job killed (kill -9) at 8
+  # moments and resumed, are byte-identical to the one job except the wall-clock fields; what --merge, --resume
+  # and --shard refuse.
+  find_program(EMBEVO_BASH bash REQUIRED)
+  set(scale_out "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/scale_out.sh")
+  add_test(NAME survival_scale_out_shards_merge_to_one_job
+    COMMAND ${EMBEVO_BASH} ${scale_out} shards $<TARGET_FILE:survival> ${dir}/scale_out_shards)
+  add_test(NAME survival_scale_out_killed_and_resumed
+    COMMAND ${EMBEVO_BASH} ${scale_out} kill $<TARGET_FILE:survival> ${dir}/scale_out_kill 8 12345)
+  add_test(NAME survival_scale_out_refusals
+    COMMAND ${EMBEVO_BASH} ${scale_out} errors $<TARGET_FILE:survival> ${dir}/scale_out_errors)
+  set_tests_properties(survival_scale_out_shards_merge_to_one_job survival_scale_out_killed_and_resumed
+    survival_scale_out_refusals PROPERTIES LABELS scale_out)
+  # survival_mpi on 3 ranks (2 cores here: --oversubscribe; CI runs as root: --allow-run-as-root, which mpirun
+  # accepts from any user) = survival; its shards merged = survival; a resume on 3 ranks = survival.
+  if(TARGET survival_mpi AND MPIEXEC_EXECUTABLE)
+    add_test(NAME survival_mpi_equals_survival
+      COMMAND ${EMBEVO_BASH} ${scale_out} mpi $<TARGET_FILE:survival_mpi> ${MPIEXEC_EXECUTABLE} ${dir}/scale_out_mpi
+        --oversubscribe --allow-run-as-root)
+    set_tests_properties(survival_mpi_equals_survival PROPERTIES LABELS "scale_out;mpi")
+    if(EMBEVO_SANITIZE)
+      # Open MPI's own allocations outlive MPI_Finalize by design; LeakSanitizer would report them as ours.
+      set_tests_properties(survival_mpi_equals_survival PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+  endif()
+
   # docs/CONFIG.md is generated from the config description (config_doc): the committed file must be its output.
   if(TARGET config_doc)
     add_test(NAME config_doc_matches_docs_CONFIG_md

@@ -202,6 +202,13 @@ class CommandLine {
     app_.add_option(flag, target, help)->type_name(value_name)->check(text_check(kind));
   }
 
+  // A program's own list of 1 to `most` non-empty text values (--merge A B C).
+  void add_texts(const std::string& flag, std::vector<std::string>& target, const std::string& value_name,
+                 const std::string& help, const std::string& kind, int most) {
+    app_.add_option(flag, target, help)->type_name(value_name)->expected(1, most)->check(text_check(kind));
+    lists_.push_back(flag);
+  }
+
   // A choice among `options`.
   void add_choice(const std::string& flag, std::string& target, const std::vector<std::string>& options,
                   const std::string& value_name, const std::string& help) {
@@ -237,6 +244,16 @@ class CommandLine {
       return false;
     } catch (const CLI::ParseError& e) {
       throw InputError(printable(reworded(e), 400, false));
+    }
+    // A list option takes its values at once ("--merge A B"): given again, it would silently add to them.
+    for (const auto& flag : lists_) {
+      int times = 0;
+      for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--") break;
+        times += arg == flag || arg.rfind(flag + "=", 0) == 0 ? 1 : 0;
+      }
+      if (times > 1) throw InputError(flag + ": expected once (with all its values), given " + std::to_string(times) + " times");
     }
     return true;
   }
@@ -361,6 +378,7 @@ class CommandLine {
   bool quiet_ = false;
   std::map<std::string, std::string> model_text_;  // node-based: CLI11 keeps references to the values
   std::map<std::string, std::string> own_text_;
+  std::vector<std::string> lists_;  // the add_texts options
 };
 
 // What run_program() tells its body: set `started` once the outputs are begun (exit code 1 instead of 2).

@@ -75,15 +75,38 @@ inline std::string population_file_name(const RunResult& result, int generation)
   return name;
 }
 
+// A file of an output folder: its path inside the folder ("runs/embodied_run000.json") and its bytes. A run's
+// files travel in this form from where the run ran (a thread, an MPI rank) to where they are written.
+struct OutputFile {
+  std::string path;
+  std::string content;
+};
+
+// Writes `files` in their order under `out`, each whole and durable (write_file_atomically), creating the
+// folders populations/ and runs/ as needed. Throws OutputError naming the path.
+inline void write_output_files(const std::filesystem::path& out, const std::vector<OutputFile>& files) {
+  for (const OutputFile& f : files) {
+    const auto target = out / f.path;
+    const auto dir = target.parent_path();
+    std::error_code error;
+    if (std::filesystem::create_directories(dir, error)) sync_folder(dir.parent_path());
+    if (error) throw OutputError(printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
+    write_file_atomically(target, f.content);
+  }
+}
+
+// A run's saved populations (populations/SEL_runRRR_genGGGG.json), in generation order.
+inline std::vector<OutputFile> population_files(const RunResult& result, const embevo::GenotypeLayout& layout) {
+  std::vector<OutputFile> files;
+  for (const auto& p : result.populations) {
+    files.push_back({"populations/" + population_file_name(result, p.generation), population_json(p, result, layout)});
+  }
+  return files;
+}
+
 inline void write_populations(const std::filesystem::path& out, const RunResult& result,
                               const embevo::GenotypeLayout& layout) {
-  const auto dir = out / "populations";
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error) throw OutputError(printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
-  for (const auto& p : result.populations) {
-    write_file_atomically(dir / population_file_name(result, p.generation), population_json(p, result, layout));
-  }
+  write_output_files(out, population_files(result, layout));
 }
 
 // A run's entry of summary.json: its scheme, index, seed, agent-steps, wall time and the last generation's
@@ -108,26 +131,33 @@ inline nlohmann::ordered_json run_summary_json(const RunResult& r) {
 }
 
 // "SEL_runRRR", the name of a run's files under runs/.
-inline std::string run_file_stem(const RunResult& result) {
+inline std::string run_file_stem(const std::string& selection, int run) {
   char name[80];
-  std::snprintf(name, sizeof name, "%s_run%03d", result.selection.c_str(), result.run);
+  std::snprintf(name, sizeof name, "%s_run%03d", selection.c_str(), run);
   return name;
 }
+inline std::string run_file_stem(const RunResult& result) { return run_file_stem(result.selection, result.run); }
 
-// A finished run's own part of the job, written as soon as the run ends, so that a job killed later keeps it:
-// runs/SEL_runRRR.csv (its rows of generations.csv, with the header) and then runs/SEL_runRRR.json (its entry of
-// summary.json). The .json is written last: a run whose .json exists has all its files (these and its
-// populations, written before). Each file whole and durable (write_file_atomically).
-inline void write_run_files(const std::filesystem::path& out, const RunResult& result) {
-  const auto dir = out / "runs";
-  std::error_code error;
-  if (std::filesystem::create_directory(dir, error)) sync_folder(out);
-  if (error) throw OutputError(printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
+// A finished run's own part of the job: runs/SEL_runRRR.csv (its rows of generations.csv, with the header) and
+// then runs/SEL_runRRR.json (its entry of summary.json).
+inline std::vector<OutputFile> run_part_files(const RunResult& result) {
   std::string csv = generations_csv_header();
   append_generation_rows(csv, result);
   const std::string stem = run_file_stem(result);
-  write_file_atomically(dir / (stem + ".csv"), csv);
-  write_file_atomically(dir / (stem + ".json"), run_summary_json(result).dump(2) + "\n");
+  return {{"runs/" + stem + ".csv", std::move(csv)}, {"runs/" + stem + ".json", run_summary_json(result).dump(2) + "\n"}};
+}
+
+inline void write_run_files(const std::filesystem::path& out, const RunResult& result) {
+  write_output_files(out, run_part_files(result));
+}
+
+// Every file of a finished run, in the order they are written as soon as the run ends, so that a job killed
+// later keeps it: its populations, then runs/SEL_runRRR.csv, and last runs/SEL_runRRR.json, so that a run whose
+// .json exists has all its files.
+inline std::vector<OutputFile> run_output_files(const RunResult& result, const embevo::GenotypeLayout& layout) {
+  std::vector<OutputFile> files = population_files(result, layout);
+  for (auto& f : run_part_files(result)) files.push_back(std::move(f));
+  return files;
 }
 
 inline std::string config_json(SurvivalConfig config) {

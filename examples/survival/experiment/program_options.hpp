@@ -20,6 +20,9 @@ namespace survival {
 struct ProgramOptions {
   // survival
   std::string selection;  // empty: the config's evolution.selection
+  std::string shard;      // --shard K/N; empty: the whole job
+  std::string resume;     // --resume DIR
+  std::vector<std::string> merge;  // --merge DIR...
   // survival, transfer: the replay to record (--record*; settled by check_replay_options)
   ReplayRequest record;
   std::string record_shaping = "on";  // transfer's --record-shaping
@@ -76,6 +79,9 @@ inline std::string program_description(const std::string& program) {
   }
   throw std::logic_error("no program " + program);
 }
+
+// The most shard folders --merge takes.
+inline constexpr int kMaxMergedShards = 100000;
 
 namespace detail {
 
@@ -151,6 +157,18 @@ inline void define_program(const std::string& program, CommandLine& cli, Program
     cli.add_out();
     cli.add_quiet("no progress line");
     detail::define_replay_options(program, cli, o);
+    cli.add_text("--shard", o.shard, "K/N",
+                 "run only shard K (1-based) of N: the runs at positions K, K+N, ... of the run list (schemes in "
+                 "--selection order, then runs), for a job array; join the shards with --merge (docs/CLUSTER.md)",
+                 "K/N");
+    cli.add_text("--resume", o.resume, "DIR",
+                 "finish the job in DIR (killed or preempted): its config and flags from DIR, its finished runs "
+                 "kept, the others run again; only --quiet may be given with it",
+                 "a folder name");
+    cli.add_texts("--merge", o.merge, "DIR...",
+                  "join the folders of a job's shards (--shard K/N) into --out, the files the whole job would have "
+                  "written; only --out, --force and --quiet may be given with it",
+                  "a folder name", kMaxMergedShards);
   } else if (program == "transfer") {
     cli.add_config();
     cli.add_integer("--phase1", o.phase1, 1, 1000000, "N", "generations with 4 robots in the large arena");

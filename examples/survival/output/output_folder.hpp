@@ -1,6 +1,6 @@
 // A program's output folder (--out), so that no two jobs' results are ever mixed: a folder that already holds
-// files is refused, unless the user asks for it to be emptied first (--force; the scale-out work adds --resume
-// and --merge as further ExistingOutput choices). While a program writes, it holds an exclusive lock on the
+// files is refused, unless the user asks for it to be emptied first (--force), or resumes the job it holds
+// (survival --resume). While a program writes, it holds an exclusive lock on the
 // folder (flock on the folder itself, released when the program ends, even by kill -9), so a second job started
 // on the same folder is refused instead of interleaving its files; readers such as analyze take a shared lock.
 // --force empties only a folder whose every entry is one an embevo program or script writes, so a mistyped
@@ -29,6 +29,7 @@ namespace survival {
 enum class ExistingOutput {
   refuse,   // the default: one line naming the folder and what it holds
   replace,  // --force: empty it first (only when it holds nothing but embevo outputs)
+  resume,   // --resume: an existing job's folder, kept as it is (the job adds what it lacks)
 };
 
 namespace detail {
@@ -40,7 +41,7 @@ inline bool ends_with(const std::string& s, const std::string& suffix) {
 // Whether `entry` (inside an output folder, `depth` 0 at its top) is a file an embevo program or script writes.
 inline bool is_known_output(const std::filesystem::directory_entry& entry, int depth, const std::string& parent) {
   static const std::vector<std::string> files = {
-      "config.json",  "generations.csv",   "summary.json",       "transfer.csv", "transfer_summary.json",
+      "config.json",  "job.json", "generations.csv",   "summary.json",       "transfer.csv", "transfer_summary.json",
       "bounds.csv",   "bounds_summary.json", "learning_curve.csv", "scene.json"};
   const std::string name = entry.path().filename().string();
   std::error_code error;
@@ -101,12 +102,15 @@ inline void check_output_folder(const std::filesystem::path& path, ExistingOutpu
   if (path.empty()) throw InputError(flag + ": expected a folder name, got an empty string");
   std::error_code error;
   const auto status = std::filesystem::status(path, error);
-  if (status.type() == std::filesystem::file_type::not_found) return;
+  if (status.type() == std::filesystem::file_type::not_found) {
+    if (policy != ExistingOutput::resume) return;
+    throw InputError(shown + ": expected the folder of a survival job to resume (" + flag + "), but it does not exist");
+  }
   if (error) throw InputError(shown + ": cannot inspect the output folder (" + error.message() + ")");
   if (status.type() != std::filesystem::file_type::directory) {
     throw InputError(shown + ": exists and is not a folder, expected a folder for " + flag);
   }
-  if (detail::folder_is_empty(path)) return;
+  if (policy == ExistingOutput::resume || detail::folder_is_empty(path)) return;
   if (policy == ExistingOutput::refuse) {
     throw InputError(shown + ": expected a new or empty output folder, but it holds " + detail::some_entries(path) +
                      "; choose another " + flag + ", or add --force to empty it first");
