@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
       survival::require_only(cli, "--resume", {"--resume", "--quiet"});
       survival::JobRun job = survival::resume_job(o.resume, state);
       const auto done = survival::finish_job(job, [&](const survival::JobRun& j) {
-        return survival::run_pending(j.out.path(), j.pending, j.config.run.threads, cli.quiet(), j.layout);
+        return survival::run_pending(j.out.path(), j.pending, j.threads, cli.quiet());
       });
       survival::print_job_done("survival", job, done);
       return 0;
@@ -79,9 +79,9 @@ int main(int argc, char** argv) {
     });
     survival::create_replay_folder(record);
     const auto done = survival::finish_job(job, [&](const survival::JobRun& j) {
-      return survival::run_pending(j.out.path(), j.pending, j.config.run.threads, cli.quiet(), j.layout);
+      return survival::run_pending(j.out.path(), j.pending, j.threads, cli.quiet());
     });
-    const survival::SurvivalConfig& config = job.config;
+    const survival::SurvivalConfig& config = job.parts.front().config;
     if (replay) {
       const survival::ReplayRecorder& recorder = replay->recorder();
       if (recorder.frames() == 0) {

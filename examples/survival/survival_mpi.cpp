@@ -25,12 +25,18 @@
 namespace {
 
 // What rank 0 tells the other ranks once its checks are done: the exit code when there is nothing to run
-// (bad input, --help, --merge), else go with the job's config.json and job.json.
+// (bad input, --help, --merge), else go with each part's folder, config.json and job.json (one part; a sweep's
+// points), from which every rank builds the same run list.
+struct PartText {
+  std::string folder;
+  std::string config_text;
+  std::string job_text;
+};
+
 struct Announcement {
   int exit_code = 0;
   bool go = false;
-  std::string config_text;
-  std::string job_text;
+  std::vector<PartText> parts;
 };
 
 void broadcast_text(std::string& text) {
@@ -41,26 +47,39 @@ void broadcast_text(std::string& text) {
 }
 
 void broadcast(Announcement& a) {
-  int head[2] = {a.exit_code, a.go ? 1 : 0};
-  MPI_Bcast(head, 2, MPI_INT, 0, MPI_COMM_WORLD);
+  int head[3] = {a.exit_code, a.go ? 1 : 0, static_cast<int>(a.parts.size())};
+  MPI_Bcast(head, 3, MPI_INT, 0, MPI_COMM_WORLD);
   a.exit_code = head[0];
   a.go = head[1] != 0;
   if (!a.go) return;
-  broadcast_text(a.config_text);
-  broadcast_text(a.job_text);
+  a.parts.resize(static_cast<std::size_t>(head[2]));
+  for (auto& p : a.parts) {
+    broadcast_text(p.folder);
+    broadcast_text(p.config_text);
+    broadcast_text(p.job_text);
+  }
 }
 
-// The job's whole run list as every rank builds it from config.json and job.json, and the index of each run.
-std::vector<survival::RunJob> run_list(const std::string& config_text, const survival::JobSpec& spec) {
-  survival::SurvivalConfig config;
-  survival::merge_config_text(config, config_text, "config.json");
-  config.run.threads = spec.threads;
-  return survival::make_jobs(config, spec.selections);
+// The whole run list of every part (not sliced by --shard: the indices rank 0 hands out are into this list).
+std::vector<survival::RunJob> run_list(const std::vector<PartText>& parts) {
+  std::vector<survival::RunJob> all;
+  for (const auto& p : parts) {
+    const survival::JobSpec spec = survival::parse_job_json(p.job_text, p.folder + "/job.json");
+    survival::SurvivalConfig config;
+    survival::merge_config_text(config, p.config_text, p.folder + "/config.json");
+    config.run.threads = spec.threads;
+    for (auto& job : survival::make_jobs(config, spec.selections)) {
+      job.folder = p.folder;
+      all.push_back(std::move(job));
+    }
+  }
+  return all;
 }
 
 int index_in(const std::vector<survival::RunJob>& all, const survival::RunJob& job) {
   for (std::size_t i = 0; i < all.size(); ++i) {
-    if (all[i].run == job.run && all[i].config.evolution.selection == job.config.evolution.selection) {
+    if (all[i].folder == job.folder && all[i].run == job.run &&
+        all[i].config.evolution.selection == job.config.evolution.selection) {
       return static_cast<int>(i);
     }
   }
@@ -97,23 +116,25 @@ int run_rank0(int argc, char** argv, int size) {
     }();
     Announcement go;
     go.go = true;
-    go.config_text = survival::read_input_file(job.out / "config.json", "config file");
-    go.job_text = survival::read_input_file(job.out / "job.json", "job file");
+    for (const auto& part : job.parts) {
+      const auto dir = job.out.path() / part.folder;
+      go.parts.push_back({part.folder, survival::read_input_file(dir / "config.json", "config file"),
+                          survival::read_input_file(dir / "job.json", "job file")});
+    }
     announce(go);
-    const std::vector<survival::RunJob> all = run_list(go.config_text, job.spec);
+    const std::vector<survival::RunJob> all = run_list(go.parts);
     std::vector<int> pending;
     for (const auto& r : job.pending) pending.push_back(index_in(all, r));
     const auto done = survival::finish_job(job, [&](const survival::JobRun& j) {
       std::int64_t steps = 0;
-      survival::mpi::coordinate(all, pending, j.layout, j.config.run.threads, size,
-                                [&](const survival::mpi::FinishedRun& run) {
-                                  survival::write_output_files(j.out.path(), run.files);
-                                  steps += run.agent_steps;
-                                });
+      survival::mpi::coordinate(all, pending, j.threads, size, [&](const survival::mpi::FinishedRun& run) {
+        survival::write_output_files(j.out.path() / all.at(static_cast<std::size_t>(run.index)).folder, run.files);
+        steps += run.agent_steps;
+      });
       return steps;
     });
     survival::print_job_done("survival_mpi", job, done);
-    std::fprintf(stderr, "survival_mpi: %d rank(s) x %d thread(s)\n", size, job.config.run.threads);
+    std::fprintf(stderr, "survival_mpi: %d rank(s) x %d thread(s)\n", size, job.threads);
     return 0;
   });
   if (!announced) {
@@ -131,10 +152,8 @@ int run_other_rank(int rank) {
   broadcast(a);
   if (!a.go) return a.exit_code;
   try {
-    const survival::JobSpec spec = survival::parse_job_json(a.job_text, "job.json");
-    const std::vector<survival::RunJob> all = run_list(a.config_text, spec);
-    const auto layout = survival::paper_genotype_layout(all.front().config.genotype);
-    survival::mpi::serve(all, layout, spec.threads);
+    const std::vector<survival::RunJob> all = run_list(a.parts);
+    survival::mpi::serve(all, all.empty() ? 1 : all.front().config.run.threads);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "survival_mpi: error: rank %d: %s\n", rank, survival::printable(e.what(), 2000, false).c_str());
     MPI_Abort(MPI_COMM_WORLD, 1);

@@ -205,7 +205,7 @@ function(embevo_add_survival_program_tests)
 
   # Scale-out (docs/CLUSTER.md, tests/survival/scale_out.sh): 3 shards merged, and a job killed (kill -9) at 8
   # moments and resumed, are byte-identical to the one job except the wall-clock fields; what --merge, --resume
-  # and --shard refuse.
+  # and --shard refuse; a sweep's points are the jobs of their configs, its shards merge, it resumes.
   find_program(EMBEVO_BASH bash REQUIRED)
   set(scale_out "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/scale_out.sh")
   add_test(NAME survival_scale_out_shards_merge_to_one_job
@@ -214,8 +214,10 @@ function(embevo_add_survival_program_tests)
     COMMAND ${EMBEVO_BASH} ${scale_out} kill $<TARGET_FILE:survival> ${dir}/scale_out_kill 8 12345)
   add_test(NAME survival_scale_out_refusals
     COMMAND ${EMBEVO_BASH} ${scale_out} errors $<TARGET_FILE:survival> ${dir}/scale_out_errors)
+  add_test(NAME survival_scale_out_sweep
+    COMMAND ${EMBEVO_BASH} ${scale_out} sweep $<TARGET_FILE:survival> ${dir}/scale_out_sweep)
   set_tests_properties(survival_scale_out_shards_merge_to_one_job survival_scale_out_killed_and_resumed
-    survival_scale_out_refusals PROPERTIES LABELS scale_out)
+    survival_scale_out_refusals survival_scale_out_sweep PROPERTIES LABELS scale_out)
   # survival_mpi on 3 ranks (2 cores here: --oversubscribe; CI runs as root: --allow-run-as-root, which mpirun
   # accepts from any user) = survival; its shards merged = survival; a resume on 3 ranks = survival.
   if(TARGET survival_mpi AND MPIEXEC_EXECUTABLE)

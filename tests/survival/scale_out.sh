@@ -7,6 +7,8 @@
 #                                             time resumed (--resume), and one resume itself killed = the one job
 #   scale_out.sh errors SURVIVAL DIR          what --merge, --resume and --shard refuse: one line, exit code 2,
 #                                             nothing written
+#   scale_out.sh sweep SURVIVAL DIR           a sweep of 3 points = 3 jobs of the points' configs; its 2 shards
+#                                             merged and a killed sweep resumed = the sweep; bad sweep files
 #   scale_out.sh mpi SURVIVAL_MPI MPIEXEC DIR [MPIEXEC_FLAGS...]
 #                                             mpirun -np 3 survival_mpi = survival, and its --shard/--resume
 set -euo pipefail
@@ -127,6 +129,45 @@ case "$mode" in
     refused "/job.json: expected the flags of" "$dir/e_out" "$survival" --merge "$dir/e_a1" "$dir/e_c2" --out "$dir/e_out"
     ;;
 
+  sweep)
+    survival=$1 dir=$2
+    mkdir -p "$dir"
+    rm -rf "$dir"/sw_*
+    cat >"$dir/sweep_file.json" <<'EOF'
+{"runs": 2,
+ "points": [{"name": "paper", "config": {}},
+            {"name": "answers", "config": {"task": {"cooldown_answers": true}}},
+            {"name": "seed5", "config": {"run": {"seed": 5}, "evolution": {"generations": 3}}}]}
+EOF
+    "$survival" "${flags[@]}" --sweep "$dir/sweep_file.json" --out "$dir/sw_all" 2>/dev/null
+    [[ -f $dir/sw_all/sweep.json ]] || { echo "scale_out.sh: the sweep wrote no sweep.json" >&2; exit 1; }
+    # Each point's folder is the job of its config.json (the flags' model values, then the point's overrides and
+    # the sweep's runs) with the same other flags.
+    for point in paper answers seed5; do
+      "$survival" --selection both --threads 2 --quiet --config "$dir/sw_all/$point/config.json" \
+        --out "$dir/sw_job_$point" 2>/dev/null
+      same_job "$dir/sw_job_$point" "$dir/sw_all/$point"
+    done
+    for k in 1 2; do "$survival" "${flags[@]}" --sweep "$dir/sweep_file.json" --shard "$k/2" --out "$dir/sw_shard$k" 2>/dev/null; done
+    "$survival" --merge "$dir/sw_shard1" "$dir/sw_shard2" --out "$dir/sw_merged" --quiet 2>/dev/null
+    same_job "$dir/sw_all" "$dir/sw_merged"
+    # Killed after its first point's runs: resumed, the sweep.
+    cp -r "$dir/sw_all" "$dir/sw_killed"
+    rm -f "$dir/sw_killed/answers/runs/"*.json "$dir/sw_killed/seed5/runs/centralized_run001.json" \
+      "$dir/sw_killed"/*/summary.json "$dir/sw_killed"/*/generations.csv
+    "$survival" --resume "$dir/sw_killed" --quiet 2>/dev/null
+    same_job "$dir/sw_all" "$dir/sw_killed"
+    echo '{"points": [{"name": "a", "config": {"vision": {"fov": 70}}}]}' >"$dir/sw_bad.json"
+    refused "sw_bad.json (point a): vision.fov: unknown key" "$dir/sw_out" \
+      "$survival" "${flags[@]}" --sweep "$dir/sw_bad.json" --out "$dir/sw_out"
+    echo '{"points": [{"name": "a"}, {"name": "a"}]}' >"$dir/sw_bad.json"
+    refused "points[1].name: expected a name of its own" "$dir/sw_out" \
+      "$survival" "${flags[@]}" --sweep "$dir/sw_bad.json" --out "$dir/sw_out"
+    echo '{"points": [{"name": "../up"}]}' >"$dir/sw_bad.json"
+    refused "points[0].name: expected a folder name" "$dir/sw_out" \
+      "$survival" "${flags[@]}" --sweep "$dir/sw_bad.json" --out "$dir/sw_out"
+    ;;
+
   mpi)
     survival_mpi=$1 mpiexec=$2 dir=$3
     shift 3
@@ -144,10 +185,16 @@ case "$mode" in
     rm -f "$dir/mpi/runs/embodied_run001.json" "$dir/mpi/summary.json" "$dir/mpi/generations.csv"
     "$mpiexec" "${mpi_flags[@]}" -np 3 "$survival_mpi" --resume "$dir/mpi" --quiet 2>/dev/null
     same_job "$dir/one" "$dir/mpi"
+    # A sweep of 2 points on 3 ranks = the sweep by survival.
+    echo '{"runs": 2, "points": [{"name": "a"}, {"name": "b", "config": {"run": {"seed": 8}}}]}' >"$dir/mpi_sweep.json"
+    rm -rf "$dir/mpi_sweep_one" "$dir/mpi_sweep"
+    "$survival" "${flags[@]}" --sweep "$dir/mpi_sweep.json" --out "$dir/mpi_sweep_one" 2>/dev/null
+    "$mpiexec" "${mpi_flags[@]}" -np 3 "$survival_mpi" "${flags[@]}" --sweep "$dir/mpi_sweep.json" --out "$dir/mpi_sweep" 2>/dev/null
+    same_job "$dir/mpi_sweep_one" "$dir/mpi_sweep"
     ;;
 
   *)
-    echo "scale_out.sh: unknown mode $mode (expected shards, kill, errors or mpi)" >&2
+    echo "scale_out.sh: unknown mode $mode (expected shards, kill, errors, sweep or mpi)" >&2
     exit 2
     ;;
 esac

@@ -9,8 +9,7 @@
 #include "survival/experiment/evolution_run.hpp"
 #include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
-
-#include <embevo/evolution/genotype.hpp>
+#include "survival/task/genotype_layout.hpp"
 
 #include <mpi.h>
 
@@ -98,8 +97,7 @@ inline FinishedRun unpack(const std::string& bytes) {
 // A rank's compute threads: each takes a run index assigned to the rank, runs it and leaves its files.
 class RankWorkers {
  public:
-  RankWorkers(const std::vector<RunJob>& runs, const embevo::GenotypeLayout& layout, int threads)
-      : runs_(runs), layout_(layout), idle_(threads) {
+  RankWorkers(const std::vector<RunJob>& runs, int threads) : runs_(runs), idle_(threads) {
     for (int t = 0; t < threads; ++t) threads_.emplace_back([this] { work(); });
   }
   RankWorkers(const RankWorkers&) = delete;
@@ -156,7 +154,7 @@ class RankWorkers {
       try {
         const RunJob& job = runs_.at(static_cast<std::size_t>(index));
         const RunResult r = run_evolution(job.config, job.run);
-        finished = {index, r.agent_steps, run_output_files(r, layout_)};
+        finished = {index, r.agent_steps, run_output_files(r, paper_genotype_layout(job.config.genotype))};
       } catch (...) {
         failure = std::current_exception();
       }
@@ -168,7 +166,6 @@ class RankWorkers {
   }
 
   const std::vector<RunJob>& runs_;
-  const embevo::GenotypeLayout& layout_;
   std::mutex lock_;
   std::condition_variable wake_;
   std::deque<int> assigned_;
@@ -192,9 +189,8 @@ inline void send_bytes(const std::string& bytes, int to, int tag) {
 // run's files to `write(run)`, in the order they arrive. Returns when all are written and every rank was told
 // that no run is left.
 template <class Write>
-void coordinate(const std::vector<RunJob>& runs, const std::vector<int>& pending, const embevo::GenotypeLayout& layout,
-                int threads, int size, Write&& write) {
-  RankWorkers local(runs, layout, threads);
+void coordinate(const std::vector<RunJob>& runs, const std::vector<int>& pending, int threads, int size, Write&& write) {
+  RankWorkers local(runs, threads);
   std::size_t next = 0;
   std::size_t written = 0;
   int released = 0;  // ranks told that no run is left
@@ -231,8 +227,8 @@ void coordinate(const std::vector<RunJob>& runs, const std::vector<int>& pending
 
 // Ranks 1..size-1: asks rank 0 for a run whenever a thread is free, runs it, sends its files back; returns once
 // rank 0 has no run left and every run of this rank has been sent.
-inline void serve(const std::vector<RunJob>& runs, const embevo::GenotypeLayout& layout, int threads) {
-  RankWorkers local(runs, layout, threads);
+inline void serve(const std::vector<RunJob>& runs, int threads) {
+  RankWorkers local(runs, threads);
   bool more = true;
   for (;;) {
     bool progressed = false;

@@ -28,6 +28,7 @@ struct RunJob {
   SurvivalConfig config;  // with its selection set
   int run = 0;
   EvolutionReplay* replay = nullptr;  // records a stretch of this run (replay/), or nullptr
+  std::string folder;                 // where its files go, inside the output folder ("": the folder itself)
 };
 
 inline std::vector<RunJob> make_jobs(const SurvivalConfig& base, const std::vector<std::string>& selections) {
@@ -35,7 +36,7 @@ inline std::vector<RunJob> make_jobs(const SurvivalConfig& base, const std::vect
   for (const auto& s : selections) {
     SurvivalConfig c = base;
     c.evolution.selection = embevo::selection_scheme_from_name(s);
-    for (int run = 0; run < base.run.runs; ++run) jobs.push_back({c, run});
+    for (int run = 0; run < base.run.runs; ++run) jobs.push_back({c, run, nullptr, ""});
   }
   return jobs;
 }
@@ -58,10 +59,10 @@ inline std::string format_duration(double seconds) {
 
 }  // namespace detail
 
-// Runs every job; `on_done(result)` is called (under a lock, in completion order) as each run finishes, e.g.
-// to write its population files.
+// Runs every job; `on_done(job, result)` is called (under a lock, in completion order) as each run finishes,
+// e.g. to write its files.
 inline std::vector<RunResult> run_jobs(const std::vector<RunJob>& jobs, int threads, bool quiet,
-                                       const std::function<void(const RunResult&)>& on_done) {
+                                       const std::function<void(const RunJob&, const RunResult&)>& on_done) {
   const std::size_t n = jobs.size();
   std::vector<RunResult> results(n);
   std::vector<std::unique_ptr<RunProgress>> progress;
@@ -78,7 +79,7 @@ inline std::vector<RunResult> run_jobs(const std::vector<RunJob>& jobs, int thre
       try {
         RunResult r = run_evolution(jobs[i].config, jobs[i].run, progress[i].get(), {}, jobs[i].replay);
         std::lock_guard<std::mutex> guard(lock);
-        if (on_done) on_done(r);
+        if (on_done) on_done(jobs[i], r);
         results[i] = std::move(r);
       } catch (...) {
         std::lock_guard<std::mutex> guard(lock);

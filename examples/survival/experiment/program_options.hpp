@@ -22,6 +22,7 @@ struct ProgramOptions {
   std::string selection;  // empty: the config's evolution.selection
   std::string shard;      // --shard K/N; empty: the whole job
   std::string resume;     // --resume DIR
+  std::string sweep;      // --sweep FILE
   std::vector<std::string> merge;  // --merge DIR...
   // survival, transfer: the replay to record (--record*; settled by check_replay_options)
   ReplayRequest record;
@@ -161,6 +162,10 @@ inline void define_program(const std::string& program, CommandLine& cli, Program
                  "run only shard K (1-based) of N: the runs at positions K, K+N, ... of the run list (schemes in "
                  "--selection order, then runs), for a job array; join the shards with --merge (docs/CLUSTER.md)",
                  "K/N");
+    cli.add_text("--sweep", o.sweep, "FILE",
+                 "run a sweep: a job per named point of FILE (config overrides over the resolved config, times the "
+                 "runs per point), each in a sub-folder of --out named after it (docs/CLUSTER.md)",
+                 "a file name");
     cli.add_text("--resume", o.resume, "DIR",
                  "finish the job in DIR (killed or preempted): its config and flags from DIR, its finished runs "
                  "kept, the others run again; only --quiet may be given with it",

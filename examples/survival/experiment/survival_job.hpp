@@ -1,8 +1,9 @@
-// survival's ways to fill a job's folder (docs/CLUSTER.md), besides starting a job: --resume DIR finishes a job
-// that was killed (its finished runs kept, the others run again from their start: a run depends on its seed
-// only), and --merge DIR... --out DIR joins the folders of a job's shards (--shard K/N) into the folder the
-// whole job would have written. Both end as a job does, with write_job_outputs(), so that the bytes are the same
-// except the wall-clock fields.
+// survival's ways to fill a job's folder (docs/CLUSTER.md): a new job (the whole run list, or one --shard of it;
+// or a --sweep, a job per point in sub-folders), --resume DIR, which finishes a job that was killed (its finished
+// runs kept, the others run again from their start: a run depends on its seed only), and --merge DIR... --out
+// DIR, which joins the folders of a job's shards into the folder the whole job would have written. All end with
+// write_job_outputs(), so that the bytes are the same except the wall-clock fields. How the runs are run
+// (threads: run_pending; MPI ranks: survival_mpi) is the caller's.
 #pragma once
 
 #include "survival/config/config_file.hpp"
@@ -13,6 +14,7 @@
 #include "survival/experiment/parallel_runs.hpp"
 #include "survival/experiment/preflight.hpp"
 #include "survival/experiment/program_options.hpp"
+#include "survival/experiment/sweep_file.hpp"
 #include "survival/input/read_file.hpp"
 #include "survival/input/text.hpp"
 #include "survival/output/atomic_file.hpp"
@@ -28,8 +30,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 namespace survival {
@@ -59,13 +63,13 @@ inline void check_jobs_runnable(const std::vector<RunJob>& jobs) {
   }
 }
 
-// Runs `pending` on `threads` threads, writing each run's files into `folder` as the run finishes. Returns
-// the agent-steps computed. (survival_mpi spreads them over ranks instead.)
-inline std::int64_t run_pending(const std::filesystem::path& folder, const std::vector<RunJob>& pending, int threads,
-                                bool quiet, const embevo::GenotypeLayout& layout) {
+// Runs `pending` on `threads` threads, writing each run's files into OUT/job.folder as the run finishes.
+// Returns the agent-steps computed.
+inline std::int64_t run_pending(const std::filesystem::path& out, const std::vector<RunJob>& pending, int threads,
+                                bool quiet) {
   std::int64_t steps = 0;
-  (void)run_jobs(pending, threads, quiet, [&](const RunResult& r) {
-    write_output_files(folder, run_output_files(r, layout));
+  (void)run_jobs(pending, threads, quiet, [&](const RunJob& job, const RunResult& r) {
+    write_output_files(out / job.folder, run_output_files(r, paper_genotype_layout(job.config.genotype)));
     steps += r.agent_steps;
   });
   return steps;
@@ -96,76 +100,142 @@ inline RecordedJob read_recorded_job(const std::filesystem::path& folder) {
   return job;
 }
 
-// A job ready to run: its folder open and locked, config.json and job.json in it, and the runs it still has to
-// do. How they are run (threads, MPI ranks) is the caller's; finish_job() then writes the job's files.
-struct JobRun {
-  SurvivalConfig config;
+// Whether `folder` holds a sweep (its sweep.json).
+inline bool is_sweep_folder(const std::filesystem::path& folder) {
+  std::error_code error;
+  return std::filesystem::exists(folder / "sweep.json", error);
+}
+
+// One job of a JobRun: the output folder itself (folder "") or a sweep point's sub-folder.
+struct JobPart {
+  std::string folder;
+  SurvivalConfig config;  // run.threads as the job runs
   JobSpec spec;
-  std::vector<RunJob> jobs;     // the job's (or shard's) runs, in make_jobs order
-  std::vector<RunJob> pending;  // those not finished yet
-  OutputFolder out;
-  embevo::GenotypeLayout layout;
+  std::vector<RunJob> jobs;  // its (or its shard's) runs, in make_jobs order, each with `folder` set
 };
 
-// The job survival's flags describe (--selection, --shard, the config and model flags), every check made before
-// anything is written: each scheme's configuration, the world's and the scheduler's checks.
-// `before_open(config, jobs)` may check more (survival's replay) and mark jobs before the folder is opened and
-// config.json and job.json are written.
+inline JobPart make_part(const std::string& folder, const SurvivalConfig& config, const JobSpec& spec) {
+  JobPart part{folder, config, spec, shard_jobs(make_jobs(config, spec.selections), spec.shard)};
+  for (auto& j : part.jobs) j.folder = folder;
+  return part;
+}
+
+// A job (or a sweep's jobs) ready to run: the output folder open and locked, each part's config.json and
+// job.json written, and the runs still to do. finish_job() runs them and writes the jobs' files.
+struct JobRun {
+  std::vector<JobPart> parts;
+  std::vector<RunJob> pending;  // the parts' unfinished runs, in part order
+  OutputFolder out;
+  int threads = 1;
+};
+
+namespace detail {
+
+// A part's config.json and job.json, in its folder (created).
+inline void write_part_start(const OutputFolder& out, const JobPart& part) {
+  const auto dir = out.path() / part.folder;
+  std::error_code error;
+  if (std::filesystem::create_directories(dir, error)) sync_folder(dir.parent_path());
+  if (error) throw OutputError(printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
+  // run.threads does not change any result, so config.json records the default (job.json and summary.json
+  // have the count): the same run gives the same config.json whatever --threads is. With two schemes it holds
+  // the first's selection.
+  SurvivalConfig written = part.config;
+  written.evolution.selection = embevo::selection_scheme_from_name(part.spec.selections.front());
+  written.run.threads = RunConfig{}.threads;
+  write_file_atomically(dir / "config.json", config_json(written));
+  write_file_atomically(dir / "job.json", job_json(part.spec));
+}
+
+inline std::vector<RunJob> all_pending(const std::vector<JobPart>& parts, const std::filesystem::path& out) {
+  std::vector<RunJob> pending;
+  for (const auto& part : parts) {
+    for (const RunJob& j : part.jobs) {
+      if (!run_finished(out / part.folder, j)) pending.push_back(j);
+    }
+  }
+  return pending;
+}
+
+}  // namespace detail
+
+// The job survival's flags describe (--selection, --shard, --sweep, the config and model flags), every check
+// made before anything is written: each scheme's configuration (and each point's), the world's and the
+// scheduler's checks. `before_open(config, jobs)` may check more (survival's replay) and mark the jobs of a job
+// without --sweep before the folder is opened.
 template <class BeforeOpen>
 inline JobRun start_new_job(const CommandLine& cli, const ProgramOptions& o, ProgramState& state,
                             BeforeOpen&& before_open) {
-  SurvivalConfig config = cli.resolve();
-  JobSpec spec;
-  spec.selections = survival_selections(o, config);
-  spec.threads = config.run.threads;
-  if (!o.shard.empty()) spec.shard = parse_shard(o.shard);
-  spec.record = o.record.enabled();
-  if (spec.record && spec.shard.count > 1) {
+  const SurvivalConfig base = cli.resolve();
+  Shard shard;
+  if (!o.shard.empty()) shard = parse_shard(o.shard);
+  if (o.record.enabled() && shard.count > 1) {
     throw InputError("--record: cannot be given with --shard (record the run from a job without --shard)");
   }
-  const std::vector<RunJob> all = make_jobs(config, spec.selections);
-  std::vector<RunJob> jobs = shard_jobs(all, spec.shard);
-  for (const auto& job : all) {
-    if (job.run != 0) continue;
-    cli.check(job.config);
-    check_runnable(job.config);
+  if (o.record.enabled() && !o.sweep.empty()) {
+    throw InputError("--record: cannot be given with --sweep (record the run from a job of the point's config)");
   }
-  before_open(static_cast<const SurvivalConfig&>(config), jobs);
-  OutputFolder out = OutputFolder::open(cli.out(), cli.existing_output());
+  const auto spec_of = [&](const SurvivalConfig& config) {
+    JobSpec spec;
+    spec.selections = survival_selections(o, config);
+    spec.threads = base.run.threads;
+    spec.shard = shard;
+    spec.record = o.record.enabled();
+    return spec;
+  };
+  std::vector<JobPart> parts;
+  std::optional<Sweep> sweep;
+  if (o.sweep.empty()) {
+    parts.push_back(make_part("", base, spec_of(base)));
+  } else {
+    sweep = read_sweep_file(o.sweep);
+    for (const auto& point : sweep->points) {
+      const SurvivalConfig config = point_config(base, *sweep, point, o.sweep);
+      parts.push_back(make_part(point.name, config, spec_of(config)));
+    }
+  }
+  for (const auto& part : parts) {
+    for (const auto& job : make_jobs(part.config, part.spec.selections)) {
+      if (job.run != 0) continue;
+      cli.check(job.config);
+      check_runnable(job.config);
+    }
+  }
+  if (!sweep) before_open(base, parts.front().jobs);
+  JobRun run{std::move(parts), {}, OutputFolder::open(cli.out(), cli.existing_output()), base.run.threads};
   state.started = true;
-  // run.threads does not change any result, so config.json records the default (job.json and summary.json
-  // have the count): the same run gives the same config.json whatever --threads is.
-  SurvivalConfig written = all.front().config;  // with the first scheme's selection
-  written.run.threads = RunConfig{}.threads;
-  write_file_atomically(out / "config.json", config_json(written));
-  write_file_atomically(out / "job.json", job_json(spec));
-  std::vector<RunJob> pending = jobs;
-  embevo::GenotypeLayout layout = paper_genotype_layout(config.genotype);
-  return {std::move(config), std::move(spec), std::move(jobs), std::move(pending), std::move(out), std::move(layout)};
+  if (sweep) write_file_atomically(run.out / "sweep.json", sweep_json(*sweep));
+  for (const auto& part : run.parts) detail::write_part_start(run.out, part);
+  for (const auto& part : run.parts) run.pending.insert(run.pending.end(), part.jobs.begin(), part.jobs.end());
+  return run;
 }
 
-// The job in `folder` (survival --resume DIR), to be finished: its finished runs kept, the temporaries a kill
-// left removed. Throws InputError / ConfigError before anything is written (no job there, a job that recorded a
-// replay, a folder another program holds).
+// The job (or sweep) in `folder` (survival --resume DIR), to be finished: its finished runs kept, the
+// temporaries a kill left removed. Throws InputError / ConfigError before anything is written (no job there, a
+// job that recorded a replay, a folder another program holds).
 inline JobRun resume_job(const std::filesystem::path& folder, ProgramState& state) {
   check_output_folder(folder, ExistingOutput::resume, "--resume");
-  RecordedJob job = read_recorded_job(folder);
-  if (job.spec.record) {
-    throw InputError(printable((folder / "job.json").string(), 300) +
-                     ": the job records a replay (--record), which --resume does not redo; start it again instead");
+  std::vector<JobPart> parts;
+  const auto add = [&](const std::string& sub) {
+    const RecordedJob job = read_recorded_job(folder / sub);
+    if (job.spec.record) {
+      throw InputError(printable((folder / sub / "job.json").string(), 300) +
+                       ": the job records a replay (--record), which --resume does not redo; start it again instead");
+    }
+    parts.push_back(make_part(sub, job.config, job.spec));
+  };
+  if (is_sweep_folder(folder)) {
+    for (const auto& point : read_sweep_folder(folder.string()).points) add(point.name);
+  } else {
+    add("");
   }
-  std::vector<RunJob> jobs = shard_jobs(make_jobs(job.config, job.spec.selections), job.spec.shard);
-  check_jobs_runnable(jobs);
-  OutputFolder out = OutputFolder::open(folder, ExistingOutput::resume, "--resume");
+  for (const auto& part : parts) check_jobs_runnable(part.jobs);
+  JobRun run{std::move(parts), {}, OutputFolder::open(folder, ExistingOutput::resume, "--resume"), 1};
   state.started = true;
-  remove_job_temporaries(out.path());
-  std::vector<RunJob> pending;
-  for (const RunJob& j : jobs) {
-    if (!run_finished(out.path(), j)) pending.push_back(j);
-  }
-  embevo::GenotypeLayout layout = paper_genotype_layout(job.config.genotype);
-  return {std::move(job.config), std::move(job.spec), std::move(jobs), std::move(pending), std::move(out),
-          std::move(layout)};
+  run.threads = run.parts.front().config.run.threads;
+  for (const auto& part : run.parts) remove_job_temporaries(run.out.path() / part.folder);
+  run.pending = detail::all_pending(run.parts, run.out.path());
+  return run;
 }
 
 // What finish_job() reports.
@@ -176,20 +246,25 @@ struct JobDone {
   double wall_seconds = 0.0;
 };
 
-// Runs `job.pending` with `runner(job)` (which writes each run's files into the folder as the run finishes and
-// returns the agent-steps it computed), then writes generations.csv and summary.json.
+// Runs `job.pending` with `runner(job)` (which writes each run's files into its folder as the run finishes and
+// returns the agent-steps it computed), then writes every part's generations.csv and summary.json.
 template <class Runner>
 inline JobDone finish_job(JobRun& job, Runner&& runner) {
   const auto start = std::chrono::steady_clock::now();
-  const std::int64_t steps = runner(job);
+  const std::int64_t steps = runner(static_cast<const JobRun&>(job));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_job_outputs(job.out.path(), job.config, job.spec, job.jobs, {wall, steps});
-  return {job.pending.size(), job.jobs.size() - job.pending.size(), steps, wall};
+  std::size_t total = 0;
+  for (const auto& part : job.parts) {
+    write_job_outputs(job.out.path() / part.folder, part.config, part.spec, part.jobs, {wall, steps});
+    total += part.jobs.size();
+  }
+  return {job.pending.size(), total - job.pending.size(), steps, wall};
 }
 
 // The program's last line on stderr.
 inline void print_job_done(const char* program, const JobRun& job, const JobDone& done) {
   std::fprintf(stderr, "%s: %zu run(s)", program, done.runs);
+  if (job.parts.size() > 1 || !job.parts.front().folder.empty()) std::fprintf(stderr, " of %zu point(s)", job.parts.size());
   if (done.finished > 0) std::fprintf(stderr, " (resumed: %zu finished before)", done.finished);
   std::fprintf(stderr, ", %lld agent-steps in %.1f s (%.2f M agent-steps/s); outputs in %s\n",
                static_cast<long long>(done.agent_steps), done.wall_seconds,
@@ -237,92 +312,140 @@ inline std::vector<std::string> run_file_paths(const std::filesystem::path& fold
   return populations;
 }
 
-}  // namespace detail
+// One job's merge, checked: the shards' folders of that job (`shards`, shown as given), which shard holds each
+// run, and the merged job.json.
+struct MergePlan {
+  std::vector<std::filesystem::path> shards;
+  RecordedJob first;
+  JobSpec spec;                    // shard 1/1
+  std::vector<RunJob> all;         // the whole job's runs
+  std::vector<std::size_t> owner;  // the shard holding each
+};
 
-// survival --merge DIR... --out OUT [--force] [--quiet]: OUT gets the files the whole job would have written.
-// Refuses (InputError, before anything is written) shards of different configurations or flags, a shard given
-// twice, a run that no shard holds or that two hold, and an OUT that is one of the shards.
-inline void merge_shards(const std::vector<std::string>& shards, const std::filesystem::path& out_path,
-                         ExistingOutput policy, ProgramState& state) {
+inline MergePlan plan_merge(const std::vector<std::filesystem::path>& shards) {
   std::vector<RecordedJob> parts;
-  for (const auto& dir : shards) {
-    const std::filesystem::path folder(dir);
+  for (const auto& folder : shards) {
     std::error_code error;
     if (!std::filesystem::is_directory(folder, error)) {
-      throw InputError("--merge: expected a shard's output folder, but \"" + printable(dir, 300) +
+      throw InputError("--merge: expected a shard's output folder, but \"" + printable(folder.string(), 300) +
                        "\" is not a folder");
-    }
-    if (detail::same_folder(folder, out_path)) {
-      throw InputError("--out: expected a folder other than the shards, but it is the shard " + printable(dir, 300));
     }
     parts.push_back(read_recorded_job(folder));
   }
+  const std::string name0 = printable(shards[0].string(), 300);
   const RecordedJob& first = parts.front();
   for (std::size_t i = 1; i < parts.size(); ++i) {
-    const std::string shown = printable(shards[i], 300);
+    const std::string shown = printable(shards[i].string(), 300);
     if (parts[i].config_text != first.config_text) {
-      throw InputError(shown + "/config.json: expected the configuration of " + printable(shards[0], 300) +
+      throw InputError(shown + "/config.json: expected the configuration of " + name0 +
                        "/config.json (the shards of one job have the same), but they differ");
     }
     JobSpec same = parts[i].spec;
     same.shard.index = first.spec.shard.index;
     if (!(same == first.spec)) {
-      throw InputError(shown + "/job.json: expected the flags of " + printable(shards[0], 300) +
+      throw InputError(shown + "/job.json: expected the flags of " + name0 +
                        "/job.json (the same --selection, --threads and shard count N of --shard K/N), but they differ");
     }
     for (std::size_t k = 0; k < i; ++k) {
       if (parts[k].spec.shard.index == parts[i].spec.shard.index) {
         throw InputError("--merge: " + shown + " is shard " + shard_text(parts[i].spec.shard) + ", as " +
-                         printable(shards[k], 300) + " is: a shard given twice");
+                         printable(shards[k].string(), 300) + " is: a shard given twice");
       }
     }
   }
-  if (first.spec.record) {
-    throw InputError(printable(shards[0], 300) + "/job.json: the job records a replay (--record); shards do not");
-  }
-  const std::vector<RunJob> all = make_jobs(first.config, first.spec.selections);
-  std::vector<std::size_t> owner(all.size());
-  for (std::size_t j = 0; j < all.size(); ++j) {
-    const std::string selection(embevo::selection_scheme_name(all[j].config.evolution.selection));
-    const std::string file = "runs/" + run_file_stem(selection, all[j].run) + ".json";
+  if (first.spec.record) throw InputError(name0 + "/job.json: the job records a replay (--record); shards do not");
+  MergePlan plan{shards, first, first.spec, make_jobs(first.config, first.spec.selections), {}};
+  plan.spec.shard = Shard{};
+  plan.owner.resize(plan.all.size());
+  for (std::size_t j = 0; j < plan.all.size(); ++j) {
+    const std::string selection(embevo::selection_scheme_name(plan.all[j].config.evolution.selection));
+    const std::string file = "runs/" + run_file_stem(selection, plan.all[j].run) + ".json";
     std::vector<std::size_t> holders;
     for (std::size_t i = 0; i < parts.size(); ++i) {
-      if (run_finished(shards[i], all[j])) holders.push_back(i);
+      if (run_finished(shards[i], plan.all[j])) holders.push_back(i);
     }
     if (holders.empty()) {
-      throw InputError("--merge: " + selection + " run " + std::to_string(all[j].run) +
+      throw InputError("--merge: " + selection + " run " + std::to_string(plan.all[j].run) +
                        " is missing: no shard folder given holds " + file + " (" + std::to_string(parts.size()) +
                        " shard(s) given of " + std::to_string(first.spec.shard.count) +
                        "; a shard killed early can be finished with --resume)");
     }
     if (holders.size() > 1) {
-      throw InputError("--merge: " + selection + " run " + std::to_string(all[j].run) + " is in two shards, " +
-                       printable(shards[holders[0]], 300) + " and " + printable(shards[holders[1]], 300) +
-                       ": a run duplicated");
+      throw InputError("--merge: " + selection + " run " + std::to_string(plan.all[j].run) + " is in two shards, " +
+                       printable(shards[holders[0]].string(), 300) + " and " +
+                       printable(shards[holders[1]].string(), 300) + ": a run duplicated");
     }
-    owner[j] = holders[0];
+    plan.owner[j] = holders[0];
   }
-  check_jobs_runnable(all);
+  check_jobs_runnable(plan.all);
+  return plan;
+}
 
-  const OutputFolder out = OutputFolder::open(out_path, policy);
-  state.started = true;
-  write_file_atomically(out / "config.json", first.config_text);
-  JobSpec spec = first.spec;
-  spec.shard = Shard{};
-  write_file_atomically(out / "job.json", job_json(spec));
+// Writes the merged job of `plan` into `dir`: config.json, job.json, every run's files, then generations.csv
+// and summary.json.
+inline void write_merge(const std::filesystem::path& dir, const MergePlan& plan) {
+  std::error_code error;
+  if (std::filesystem::create_directories(dir, error)) sync_folder(dir.parent_path());
+  if (error) throw OutputError(printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
+  write_file_atomically(dir / "config.json", plan.first.config_text);
+  write_file_atomically(dir / "job.json", job_json(plan.spec));
   double wall = 0.0;
-  for (const auto& dir : shards) wall = std::max(wall, detail::shard_wall_seconds(dir));
-  for (std::size_t j = 0; j < all.size(); ++j) {
-    const std::string selection(embevo::selection_scheme_name(all[j].config.evolution.selection));
-    const std::filesystem::path from(shards[owner[j]]);
+  for (const auto& shard : plan.shards) wall = std::max(wall, shard_wall_seconds(shard));
+  for (std::size_t j = 0; j < plan.all.size(); ++j) {
+    const std::string selection(embevo::selection_scheme_name(plan.all[j].config.evolution.selection));
+    const std::filesystem::path& from = plan.shards[plan.owner[j]];
     std::vector<OutputFile> files;
-    for (const auto& path : detail::run_file_paths(from, run_file_stem(selection, all[j].run))) {
+    for (const auto& path : run_file_paths(from, run_file_stem(selection, plan.all[j].run))) {
       files.push_back({path, read_input_file(from / path, "run file", std::size_t{1} << 30)});
     }
-    write_output_files(out.path(), files);
+    write_output_files(dir, files);
   }
-  write_job_outputs(out.path(), first.config, spec, all, {wall, -1});
-  std::fprintf(stderr, "survival: merged %zu shard(s), %zu run(s), into %s\n", parts.size(), all.size(),
+  write_job_outputs(dir, plan.first.config, plan.spec, plan.all, {wall, -1});
+}
+
+}  // namespace detail
+
+// survival --merge DIR... --out OUT [--force] [--quiet]: OUT gets the files the whole job (or sweep) would have
+// written. Refuses (InputError, before anything is written) shards of different configurations, flags or
+// sweeps, a shard given twice, a run that no shard holds or that two hold, and an OUT that is one of the shards.
+inline void merge_shards(const std::vector<std::string>& shards, const std::filesystem::path& out_path,
+                         ExistingOutput policy, ProgramState& state) {
+  std::vector<std::filesystem::path> folders;
+  for (const auto& dir : shards) {
+    if (detail::same_folder(dir, out_path)) {
+      throw InputError("--out: expected a folder other than the shards, but it is the shard " + printable(dir, 300));
+    }
+    folders.emplace_back(dir);
+  }
+  std::vector<std::pair<std::string, detail::MergePlan>> plans;  // (sub-folder, plan)
+  std::string sweep_text;
+  if (is_sweep_folder(folders.front())) {
+    sweep_text = read_input_file(folders.front() / "sweep.json", "sweep file", kMaxSweepFileBytes);
+    for (std::size_t i = 1; i < folders.size(); ++i) {
+      const bool same = is_sweep_folder(folders[i]) &&
+                        read_input_file(folders[i] / "sweep.json", "sweep file", kMaxSweepFileBytes) == sweep_text;
+      if (!same) {
+        throw InputError(printable(shards[i], 300) + "/sweep.json: expected the sweep of " + printable(shards[0], 300) +
+                         "/sweep.json (the shards of one sweep have the same)");
+      }
+    }
+    for (const auto& point : read_sweep_folder(shards.front()).points) {
+      std::vector<std::filesystem::path> sub;
+      for (const auto& f : folders) sub.push_back(f / point.name);
+      plans.emplace_back(point.name, detail::plan_merge(sub));
+    }
+  } else {
+    plans.emplace_back("", detail::plan_merge(folders));
+  }
+  const OutputFolder out = OutputFolder::open(out_path, policy);
+  state.started = true;
+  if (!sweep_text.empty()) write_file_atomically(out / "sweep.json", sweep_text);
+  std::size_t runs = 0;
+  for (const auto& [sub, plan] : plans) {
+    detail::write_merge(out.path() / sub, plan);
+    runs += plan.all.size();
+  }
+  std::fprintf(stderr, "survival: merged %zu shard(s), %zu run(s), into %s\n", shards.size(), runs,
                printable(out.path().string(), 300).c_str());
 }
 

@@ -41,14 +41,18 @@ inline bool ends_with(const std::string& s, const std::string& suffix) {
 // Whether `entry` (inside an output folder, `depth` 0 at its top) is a file an embevo program or script writes.
 inline bool is_known_output(const std::filesystem::directory_entry& entry, int depth, const std::string& parent) {
   static const std::vector<std::string> files = {
-      "config.json",  "job.json", "generations.csv",   "summary.json",       "transfer.csv", "transfer_summary.json",
+      "config.json",  "job.json", "sweep.json", "generations.csv",   "summary.json",       "transfer.csv", "transfer_summary.json",
       "bounds.csv",   "bounds_summary.json", "learning_curve.csv", "scene.json"};
   const std::string name = entry.path().filename().string();
   std::error_code error;
   const bool folder = entry.is_directory(error) && !entry.is_symlink(error);
   if (is_temporary_name(name) && !folder) return true;
   if (depth == 0) {
-    if (folder) return name == "populations" || name == "runs" || name == "analysis" || name == "figures";
+    if (folder) {
+      std::error_code e;
+      const bool sweep_point = std::filesystem::is_regular_file(entry.path() / "job.json", e);  // a sweep's point
+      return name == "populations" || name == "runs" || name == "analysis" || name == "figures" || sweep_point;
+    }
     return std::find(files.begin(), files.end(), name) != files.end() || ends_with(name, ".replay") ||
            ends_with(name, ".replay.gz");  // a --record file written into the folder
   }
@@ -65,6 +69,13 @@ inline std::string first_foreign_entry(const std::filesystem::path& folder) {
   for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
     if (!is_known_output(entry, 0, "")) return entry.path().filename().string();
     std::error_code e;
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory(e) && std::filesystem::is_regular_file(entry.path() / "job.json", e) &&
+        name != "runs" && name != "populations" && name != "analysis" && name != "figures") {
+      const std::string inner = first_foreign_entry(entry.path());  // a sweep's point: a job's folder itself
+      if (!inner.empty()) return name + "/" + inner;
+      continue;
+    }
     if (entry.is_directory(e)) {
       const std::string sub = entry.path().filename().string();
       for (const auto& inner : std::filesystem::directory_iterator(entry.path(), e)) {

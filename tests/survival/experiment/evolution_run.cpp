@@ -266,7 +266,7 @@ TEST_CASE("run_jobs: results in (selection, run) order and identical for 1 and 2
   CHECK(jobs[2].run == 0);
 
   std::vector<std::pair<std::string, int>> done;
-  const auto one = run_jobs(jobs, 1, true, [&](const RunResult& r) { done.emplace_back(r.selection, r.run); });
+  const auto one = run_jobs(jobs, 1, true, [&](const RunJob&, const RunResult& r) { done.emplace_back(r.selection, r.run); });
   CHECK(done.size() == 4);
   const auto two = run_jobs(jobs, 2, true, nullptr);
   const auto many = run_jobs(jobs, 8, true, nullptr);  // more threads than jobs
