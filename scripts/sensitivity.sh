@@ -11,6 +11,9 @@
 #   --stage     singles: each reading alone; combos: the combinations below; all (default): both
 #   --only      run just these variants (names as in the lists below)
 #   --out       output root (default out/sensitivity): one survival folder per variant, table.md, table.csv
+#   --sweep FILE  instead of running: write the variants (of --stage, --only) as a sweep file for survival --sweep
+#               (docs/CLUSTER.md), so that the screen runs as one job (resumable, shardable, over MPI), and print
+#               its command; each point's folder is then the folder this script writes for that variant
 #   --curves    instead of evolving: the within-lifetime learning curves of the fixed genotypes of POPULATION (a
 #               survival run's populations/*.json) under each variant (learning_curves, 100 lifetimes), into
 #               DIR/VARIANT/curves/, and one table DIR/curves.md (scripts/curves_table.py)
@@ -29,6 +32,7 @@ stage=all
 out="$root/out/sensitivity"
 only=""
 curves=""
+sweep=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --base) base=$2; shift 2 ;;
@@ -39,6 +43,7 @@ while [[ $# -gt 0 ]]; do
     --out) out=$2; shift 2 ;;
     --only) only=$2; shift 2 ;;
     --curves) curves=$2; shift 2 ;;
+    --sweep) sweep=$2; shift 2 ;;
     -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "sensitivity.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
@@ -102,6 +107,29 @@ case "$stage" in
   all) variants=("${singles[@]}" "${combos[@]}") ;;
   *) echo "sensitivity.sh: --stage must be singles, combos or all" >&2; exit 2 ;;
 esac
+
+if [[ -n $sweep ]]; then
+  entries=()
+  for entry in "${variants[@]}"; do
+    name=${entry%%|*}
+    if [[ -n $only && ",$only," != *",$name,"* ]]; then continue; fi
+    entries+=("$entry")
+  done
+  /usr/bin/python3 - "$sweep" "${entries[@]}" <<'EOF'
+import json, sys
+points = []
+for entry in sys.argv[2:]:
+    name, override = entry.split("|", 1)
+    points.append({"name": name, "config": json.loads(override)})
+with open(sys.argv[1], "w") as f:
+    json.dump({"points": points}, f, indent=1)
+    f.write("\n")
+EOF
+  echo "sensitivity.sh: wrote ${#entries[@]} point(s) to $sweep; run them with:" >&2
+  echo "  $survival --config $preset --selection both --runs $runs --generations $generations --seed $seed" \
+    "--threads $(nproc) --save-every 0 --sweep $sweep --out $out" >&2
+  exit 0
+fi
 
 # write_config OVERRIDE FILE: the base preset with the override merged over it (Debian's python3, standard
 # library only).

@@ -40,13 +40,13 @@ struct Sweep {
 inline constexpr std::size_t kMaxSweepPoints = 10000;
 inline constexpr std::size_t kMaxSweepFileBytes = std::size_t{16} << 20;
 
-// Whether `name` can name a point's folder: 1 to 64 of A-Z a-z 0-9 _ . -, not starting with '.', and not a
-// name a job's folder uses itself.
+// Whether `name` can name a point's folder: 1 to 64 of A-Z a-z 0-9 _ . - + ("slide+occlusion"), not starting
+// with '.', and not a name a job's folder uses itself.
 inline bool valid_point_name(const std::string& name) {
   if (name.empty() || name.size() > 64 || name[0] == '.') return false;
   for (const char c : name) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '.' || c == '-';
+                    c == '.' || c == '-' || c == '+';
     if (!ok) return false;
   }
   for (const char* reserved : {"runs", "populations", "analysis", "figures"}) {
@@ -92,7 +92,7 @@ inline Sweep parse_sweep(const std::string& text, const std::string& label) {
     SweepPoint point;
     if (!p.contains("name") || !p["name"].is_string() || !valid_point_name(p["name"].get<std::string>())) {
       throw ConfigError(key + ".name",
-                        "expected a folder name of 1 to 64 of A-Z a-z 0-9 _ . - (not starting with '.', not runs, "
+                        "expected a folder name of 1 to 64 of A-Z a-z 0-9 _ . - + (not starting with '.', not runs, "
                         "populations, analysis or figures)",
                         label);
     }

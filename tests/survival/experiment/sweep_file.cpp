@@ -29,12 +29,13 @@ std::string refused(const std::string& text) {
 
 TEST_CASE("sweep file: points in order, their overrides, the runs per point", "[sweep_file]") {
   const Sweep s = parse_sweep(R"({"runs": 8, "points": [{"name": "paper", "config": {}},
-      {"name": "answers", "config": {"task": {"cooldown_answers": true}}}, {"name": "bare"}]})",
+      {"name": "answers", "config": {"task": {"cooldown_answers": true}}}, {"name": "slide+wheel_base_0.09"}]})",
                               "s.json");
   CHECK(s.runs == 8);
   REQUIRE(s.points.size() == 3);
   CHECK(s.points[0].name == "paper");
   CHECK(s.points[1].name == "answers");
+  CHECK(s.points[2].name == "slide+wheel_base_0.09");
   CHECK(s.points[2].overrides == nlohmann::ordered_json::object());
 
   SurvivalConfig base;
