@@ -33,17 +33,22 @@ function(require_defined)
   endforeach()
 endfunction()
 
+# Requires files A and B to be byte-identical, failing with "<A> <MISMATCH>".
+function(require_identical a b mismatch)
+  execute_process(COMMAND "${CMAKE_COMMAND}" -E compare_files "${a}" "${b}" RESULT_VARIABLE differ)
+  if(NOT differ EQUAL 0)
+    message(FATAL_ERROR "${a} ${mismatch}")
+  endif()
+endfunction()
+
 # With the environment variable EMBEVO_UPDATE_GOLDEN set, copies ACTUAL over EXPECTED; else requires them to be
-# byte-identical, failing with "<ACTUAL> <MISMATCH>".
+# byte-identical.
 function(update_or_compare actual expected mismatch)
   if(DEFINED ENV{EMBEVO_UPDATE_GOLDEN})
     file(COPY_FILE "${actual}" "${expected}")
     message(WARNING "updated ${expected}")
-    return()
-  endif()
-  execute_process(COMMAND "${CMAKE_COMMAND}" -E compare_files "${actual}" "${expected}" RESULT_VARIABLE differ)
-  if(NOT differ EQUAL 0)
-    message(FATAL_ERROR "${actual} ${mismatch}")
+  else()
+    require_identical("${actual}" "${expected}" "${mismatch}")
   endif()
 endfunction()
 
@@ -86,10 +91,7 @@ elseif(MODE STREQUAL "compare")
         message(FATAL_ERROR "missing ${dir}/${f}")
       endif()
     endforeach()
-    execute_process(COMMAND "${CMAKE_COMMAND}" -E compare_files "${A}/${f}" "${B}/${f}" RESULT_VARIABLE differ)
-    if(NOT differ EQUAL 0)
-      message(FATAL_ERROR "${A}/${f} and ${B}/${f} differ")
-    endif()
+    require_identical("${A}/${f}" "${B}/${f}" "and ${B}/${f} differ")
   endforeach()
   message(STATUS "identical: ${files} and ${count} population files")
 
