@@ -55,7 +55,8 @@ inline std::string program_description(const std::string& program) {
   if (program == "survival") {
     return "survival: embodied evolution of the learning ability on the Cyber Rodent survival task (Sections 2-4), "
            "with the paper's embodied selection or the centralized baseline (Section 3.6). Writes config.json, "
-           "generations.csv, populations/ and summary.json into --out.";
+           "job.json, populations/, runs/, generations.csv and summary.json into --out; --resume, --shard, --merge "
+           "and --sweep: docs/CLUSTER.md.";
   }
   if (program == "transfer") {
     return "transfer: Section 5 in simulation: evolves 4 robots (--phase1 generations), moves two subpopulations "
