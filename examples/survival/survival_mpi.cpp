@@ -7,6 +7,7 @@
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/command_line.hpp"
 #include "survival/experiment/job_folder.hpp"
+#include "survival/experiment/model_fingerprint.hpp"
 #include "survival/experiment/mpi_runs.hpp"
 #include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
@@ -152,6 +153,16 @@ int run_other_rank(int rank) {
   broadcast(a);
   if (!a.go) return a.exit_code;
   try {
+    // A rank whose build computes another model (a node with another build or libm) would write runs that rank
+    // 0's build would not: refuse it.
+    const std::string model = survival::model_fingerprint();
+    for (const auto& p : a.parts) {
+      const survival::JobSpec spec = survival::parse_job_json(p.job_text, p.folder + "/job.json");
+      if (spec.model != model) {
+        throw survival::InputError("expected rank 0's model (fingerprint " + spec.model + "), but this rank's build " +
+                                   "computes another (" + model + "): run every rank with the same build");
+      }
+    }
     const std::vector<survival::RunJob> all = run_list(a.parts);
     survival::mpi::serve(all, all.empty() ? 1 : all.front().config.run.threads);
   } catch (const std::exception& e) {

@@ -125,6 +125,12 @@ case "$mode" in
     refused "--generations: cannot be given with --resume" "" "$survival" --resume "$dir/e_a1" --generations 9
     mkdir -p "$dir/e_empty"
     refused "e_empty/job.json" "" "$survival" --resume "$dir/e_empty"
+    # Runs of another build (its model fingerprint in job.json): neither merged nor resumed.
+    cp -r "$dir/e_a2" "$dir/e_m2"
+    sed -i 's/"model": "[0-9a-f]*"/"model": "0123456789abcdef"/' "$dir/e_m2/job.json"
+    refused "/job.json: expected a shard of the build that ran" "$dir/e_out" \
+      "$survival" --merge "$dir/e_a1" "$dir/e_m2" --out "$dir/e_out"
+    refused "expected a job of this build's model" "" "$survival" --resume "$dir/e_m2"
     # The merge of shards whose job.json differ (config.json records the first scheme: the same).
     refused "/job.json: expected the flags of" "$dir/e_out" "$survival" --merge "$dir/e_a1" "$dir/e_c2" --out "$dir/e_out"
     ;;

@@ -74,6 +74,7 @@ struct JobSpec {
   int threads = 1;                      // the run.threads the job was started with (summary.json reports it)
   Shard shard;                          // 1/1: the whole job
   bool record = false;                  // whether it records a replay (--record): such a job is not resumed
+  std::string model;                    // the model fingerprint of the build that started it (model_fingerprint.hpp)
   friend bool operator==(const JobSpec&, const JobSpec&) = default;
 };
 
@@ -87,6 +88,7 @@ inline std::string job_json(const JobSpec& spec) {
   j["threads"] = spec.threads;
   j["shard"] = {{"index", spec.shard.index}, {"count", spec.shard.count}};
   j["record"] = spec.record;
+  j["model"] = spec.model;
   return j.dump(2) + "\n";
 }
 
@@ -116,12 +118,16 @@ inline JobSpec parse_job_json(const std::string& text, const std::string& shown)
     spec.threads = j.at("threads").get<int>();
     spec.shard = {j.at("shard").at("index").get<int>(), j.at("shard").at("count").get<int>()};
     spec.record = j.at("record").get<bool>();
+    spec.model = j.at("model").get<std::string>();
   } catch (const nlohmann::json::exception&) {
-    return bad("selections, threads, shard.index, shard.count and record");
+    return bad("selections, threads, shard.index, shard.count, record and model");
   }
   if (spec.selections.empty() || spec.threads < 1 || spec.shard.index < 1 || spec.shard.index > spec.shard.count ||
       spec.shard.count > kMaxShards) {
     return bad("at least one selection, threads >= 1 and 1 <= shard.index <= shard.count");
+  }
+  if (spec.model.size() != 16 || spec.model.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    return bad("a model fingerprint of 16 hex digits");
   }
   return spec;
 }

@@ -10,6 +10,7 @@
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/command_line.hpp"
 #include "survival/experiment/job_folder.hpp"
+#include "survival/experiment/model_fingerprint.hpp"
 #include "survival/experiment/outputs.hpp"
 #include "survival/experiment/parallel_runs.hpp"
 #include "survival/experiment/preflight.hpp"
@@ -175,8 +176,10 @@ inline JobRun start_new_job(const CommandLine& cli, const ProgramOptions& o, Pro
   if (o.record.enabled() && !o.sweep.empty()) {
     throw InputError("--record: cannot be given with --sweep (record the run from a job of the point's config)");
   }
+  const std::string model = model_fingerprint();
   const auto spec_of = [&](const SurvivalConfig& config) {
     JobSpec spec;
+    spec.model = model;
     spec.selections = survival_selections(o, config);
     spec.threads = base.run.threads;
     spec.shard = shard;
@@ -216,8 +219,14 @@ inline JobRun start_new_job(const CommandLine& cli, const ProgramOptions& o, Pro
 inline JobRun resume_job(const std::filesystem::path& folder, ProgramState& state) {
   check_output_folder(folder, ExistingOutput::resume, "--resume");
   std::vector<JobPart> parts;
+  const std::string model = model_fingerprint();
   const auto add = [&](const std::string& sub) {
     const RecordedJob job = read_recorded_job(folder / sub);
+    if (job.spec.model != model) {
+      throw InputError(printable((folder / sub / "job.json").string(), 300) +
+                       ": expected a job of this build's model (fingerprint " + model + "), but a build that computes "
+                       "another (" + job.spec.model + ") started it: finish it with that build, or start it again");
+    }
     if (job.spec.record) {
       throw InputError(printable((folder / sub / "job.json").string(), 300) +
                        ": the job records a replay (--record), which --resume does not redo; start it again instead");
@@ -339,6 +348,11 @@ inline MergePlan plan_merge(const std::vector<std::filesystem::path>& shards) {
     if (parts[i].config_text != first.config_text) {
       throw InputError(shown + "/config.json: expected the configuration of " + name0 +
                        "/config.json (the shards of one job have the same), but they differ");
+    }
+    if (parts[i].spec.model != first.spec.model) {
+      throw InputError(shown + "/job.json: expected a shard of the build that ran " + name0 + " (model fingerprint " +
+                       first.spec.model + "), but another build (" + parts[i].spec.model +
+                       ") ran it: its runs are of another model or arithmetic");
     }
     JobSpec same = parts[i].spec;
     same.shard.index = first.spec.shard.index;

@@ -85,10 +85,11 @@ TEST_CASE("job.json: written and read back; a damaged one is refused naming the 
   spec.threads = 3;
   spec.shard = {2, 5};
   spec.record = false;
+  spec.model = "0123456789abcdef";
   const std::string text = job_json(spec);
   CHECK(nlohmann::json::parse(text) == nlohmann::json::parse(
       R"({"program": "survival", "format": 1, "selections": ["centralized", "embodied"], "threads": 3,
-          "shard": {"index": 2, "count": 5}, "record": false})"));
+          "shard": {"index": 2, "count": 5}, "record": false, "model": "0123456789abcdef"})"));
   (void)dir.file("job.json", text);
   CHECK(read_job_file(dir.path) == spec);
   const auto refused = [&](const std::string& content) {
@@ -102,11 +103,17 @@ TEST_CASE("job.json: written and read back; a damaged one is refused naming the 
   CHECK_THAT(refused(R"({"program": "survival", "format": 1, "selections": ["embodied"]})"),
              Catch::Contains("threads"));
   CHECK_THAT(refused(R"({"program": "survival", "format": 1, "selections": ["random"], "threads": 1,
-                         "shard": {"index": 1, "count": 1}, "record": false})"),
+                         "shard": {"index": 1, "count": 1}, "record": false, "model": "0123456789abcdef"})"),
              Catch::Contains("embodied or centralized"));
   CHECK_THAT(refused(R"({"program": "survival", "format": 1, "selections": ["embodied"], "threads": 1,
-                         "shard": {"index": 3, "count": 2}, "record": false})"),
+                         "shard": {"index": 3, "count": 2}, "record": false, "model": "0123456789abcdef"})"),
              Catch::Contains("shard.index <= shard.count"));
+  CHECK_THAT(refused(R"({"program": "survival", "format": 1, "selections": ["embodied"], "threads": 1,
+                         "shard": {"index": 1, "count": 1}, "record": false})"),
+             Catch::Contains("record and model"));
+  CHECK_THAT(refused(R"({"program": "survival", "format": 1, "selections": ["embodied"], "threads": 1,
+                         "shard": {"index": 1, "count": 1}, "record": false, "model": "0123456789ABCDEF"})"),
+             Catch::Contains("a model fingerprint of 16 hex digits"));
   std::filesystem::remove(dir.path / "job.json");
   CHECK_THAT(message_of([&] { (void)read_job_file(dir.path); }), Catch::StartsWith(file));
 }
