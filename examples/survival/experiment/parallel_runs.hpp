@@ -60,9 +60,11 @@ inline std::string format_duration(double seconds) {
 }  // namespace detail
 
 // Runs every job; `on_done(job, result)` is called (under a lock, in completion order) as each run finishes,
-// e.g. to write its files.
+// e.g. to write its files. Returns the results in job order; with `keep_results` false, empty results instead
+// (a caller that wrote each run's files in on_done need not hold thousands of runs' populations in memory).
 inline std::vector<RunResult> run_jobs(const std::vector<RunJob>& jobs, int threads, bool quiet,
-                                       const std::function<void(const RunJob&, const RunResult&)>& on_done) {
+                                       const std::function<void(const RunJob&, const RunResult&)>& on_done,
+                                       bool keep_results = true) {
   const std::size_t n = jobs.size();
   std::vector<RunResult> results(n);
   std::vector<std::unique_ptr<RunProgress>> progress;
@@ -80,7 +82,7 @@ inline std::vector<RunResult> run_jobs(const std::vector<RunJob>& jobs, int thre
         RunResult r = run_evolution(jobs[i].config, jobs[i].run, progress[i].get(), {}, jobs[i].replay);
         std::lock_guard<std::mutex> guard(lock);
         if (on_done) on_done(jobs[i], r);
-        results[i] = std::move(r);
+        if (keep_results) results[i] = std::move(r);
       } catch (...) {
         std::lock_guard<std::mutex> guard(lock);
         if (!failure) failure = std::current_exception();

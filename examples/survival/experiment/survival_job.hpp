@@ -69,10 +69,13 @@ inline void check_jobs_runnable(const std::vector<RunJob>& jobs) {
 inline std::int64_t run_pending(const std::filesystem::path& out, const std::vector<RunJob>& pending, int threads,
                                 bool quiet) {
   std::int64_t steps = 0;
-  (void)run_jobs(pending, threads, quiet, [&](const RunJob& job, const RunResult& r) {
-    write_output_files(out / job.folder, run_output_files(r, paper_genotype_layout(job.config.genotype)));
-    steps += r.agent_steps;
-  });
+  (void)run_jobs(
+      pending, threads, quiet,
+      [&](const RunJob& job, const RunResult& r) {
+        write_output_files(out / job.folder, run_output_files(r, paper_genotype_layout(job.config.genotype)));
+        steps += r.agent_steps;
+      },
+      /*keep_results=*/false);
   return steps;
 }
 

@@ -270,6 +270,13 @@ TEST_CASE("run_jobs: results in (selection, run) order and identical for 1 and 2
   CHECK(done.size() == 4);
   const auto two = run_jobs(jobs, 2, true, nullptr);
   const auto many = run_jobs(jobs, 8, true, nullptr);  // more threads than jobs
+  // Without keeping the results: the callback still sees each run whole, nothing is held.
+  std::vector<RunResult> seen(jobs.size());
+  const auto dropped = run_jobs(
+      jobs, 2, true, [&](const RunJob& j, const RunResult& r) { seen[static_cast<std::size_t>(&j - jobs.data())] = r; },
+      false);
+  REQUIRE(dropped.size() == 4);
+  for (const auto& r : dropped) CHECK(r.rows.empty());
   REQUIRE(one.size() == 4);
   REQUIRE(two.size() == 4);
   REQUIRE(many.size() == 4);
@@ -280,6 +287,7 @@ TEST_CASE("run_jobs: results in (selection, run) order and identical for 1 and 2
     CHECK(std::pair(one[i].selection, one[i].run) == order[i]);
     CHECK(same(one[i], two[i]));
     CHECK(same(one[i], many[i]));
+    CHECK(same(one[i], seen[i]));
     CHECK(same(one[i], run_evolution(jobs[i].config, jobs[i].run)));
   }
   // The two schemes start from the same initial population (same seed, same run) and then differ.
