@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
       survival::require_only(cli, "--resume", {"--resume", "--quiet"});
       survival::JobRun job = survival::resume_job(o.resume, state);
       const auto done = survival::finish_job(job, [&](const survival::JobRun& j) {
-        return survival::run_pending(j.out.path(), j.pending, j.threads, cli.quiet());
+        return survival::run_pending(j.out.path(), j.pending, j.threads, cli.quiet(), j.checkpoints);
       });
       survival::print_job_done("survival", job, done);
       return 0;
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     });
     survival::create_replay_folder(record);
     const auto done = survival::finish_job(job, [&](const survival::JobRun& j) {
-      return survival::run_pending(j.out.path(), j.pending, j.threads, cli.quiet());
+      return survival::run_pending(j.out.path(), j.pending, j.threads, cli.quiet(), j.checkpoints);
     });
     const survival::SurvivalConfig& config = job.parts.front().config;
     if (replay) {

@@ -126,10 +126,27 @@ int run_rank0(int argc, char** argv, int size) {
     const std::vector<survival::RunJob> all = run_list(go.parts);
     std::vector<int> pending;
     for (const auto& r : job.pending) pending.push_back(index_in(all, r));
+    // Checkpoints: rank 0 reads and writes them in the folder, as survival does (run_checkpoints); the other
+    // ranks get a run's state with the run and send theirs back.
+    const auto run_of = [&](int index) -> const survival::RunJob& { return all.at(static_cast<std::size_t>(index)); };
+    survival::mpi::CheckpointStore store;
+    store.every = job.checkpoints.every;
+    if (!job.checkpoints.model.empty()) {
+      store.resume = [&](int index) {
+        return survival::run_checkpoints(job.out.path(), run_of(index), job.checkpoints).resume;
+      };
+      store.save = [&](const survival::mpi::SavedCheckpoint& c) {
+        const survival::RunJob& r = run_of(c.index);
+        survival::write_checkpoint(survival::checkpoint_file(job.out.path() / r.folder, r),
+                                   survival::checkpoint_identity(r, job.checkpoints.model), c.generation, c.state);
+      };
+    }
     const auto done = survival::finish_job(job, [&](const survival::JobRun& j) {
       std::int64_t steps = 0;
-      survival::mpi::coordinate(all, pending, j.threads, size, [&](const survival::mpi::FinishedRun& run) {
-        survival::write_output_files(j.out.path() / all.at(static_cast<std::size_t>(run.index)).folder, run.files);
+      survival::mpi::coordinate(all, pending, j.threads, size, store, [&](const survival::mpi::FinishedRun& run) {
+        const survival::RunJob& r = run_of(run.index);
+        survival::write_output_files(j.out.path() / r.folder, run.files);
+        if (!j.checkpoints.model.empty()) survival::remove_checkpoint(j.out.path(), r);
         steps += run.agent_steps;
       });
       return steps;
@@ -164,7 +181,8 @@ int run_other_rank(int rank) {
       }
     }
     const std::vector<survival::RunJob> all = run_list(a.parts);
-    survival::mpi::serve(all, all.empty() ? 1 : all.front().config.run.threads);
+    const int every = a.parts.empty() ? 0 : survival::parse_job_json(a.parts.front().job_text, "job.json").checkpoint_every;
+    survival::mpi::serve(all, all.empty() ? 1 : all.front().config.run.threads, every);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "survival_mpi: error: rank %d: %s\n", rank, survival::printable(e.what(), 2000, false).c_str());
     MPI_Abort(MPI_COMM_WORLD, 1);

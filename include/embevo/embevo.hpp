@@ -6,6 +6,9 @@
 #include <embevo/math/batch.hpp>
 #include <embevo/math/elementary.hpp>
 
+// checkpoint/: the byte streams a component's state is saved to and restored from
+#include <embevo/checkpoint/state_stream.hpp>
+
 // random/: the engine and the library's own distributions
 #include <embevo/random/distributions.hpp>
 #include <embevo/random/streams.hpp>

@@ -21,6 +21,7 @@
 #include <initializer_list>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 using embevo::ActionValues;
@@ -887,4 +888,125 @@ TEST_CASE("rates or cutoff changed between end_step and continue_step: the next 
   learner.continue_step();
   CHECK(learner.trace(0, a0) == 0.0);
   CHECK(learner.active_trace_rows() == 2);
+}
+
+TEST_CASE("save_state / load_state: a restored learner continues bit for bit (all trace kinds, with a cutoff)") {
+  // Random states, rewards, potentials, module switches and episode ends, as the dense comparison above. Learner
+  // A runs the first `split` steps; its state is then loaded into a fresh learner B (built with other rates and
+  // τ: they come from the state), which runs the rest. The split falls once between end_step and the next
+  // continue_step (the fused pass's decayed values pending) and once between restart and end_step. A reference
+  // learner runs the whole sequence uninterrupted: Θ, e, the action, the list and the saved states agree exactly.
+  constexpr int kActions = 3;
+  constexpr std::size_t kTilings = 3;
+  constexpr int kFeatures = 15;
+  constexpr int kSteps = 1200;
+  constexpr int kSplit = 400;
+  using F = embevo::ActiveFeatures<kTilings>;
+  using Learner = SarsaLambda<kActions, kTilings>;
+  auto random_state = [](Rng& rng) {
+    F f;
+    if (embevo::bernoulli(rng, 0.2)) {
+      f.index[0] = 12 + static_cast<int>(embevo::uniform_below(rng, 3));
+      f.count = 1;
+    } else {
+      for (std::size_t k = 0; k < kTilings; ++k)
+        f.index[k] = 4 * static_cast<int>(k) + static_cast<int>(embevo::uniform_below(rng, 4));
+      f.count = 3;
+    }
+    return f;
+  };
+  auto make = [&](TraceKind kind, double cutoff) {
+    Learner l(kFeatures, kind, embevo::BoltzmannPolicy(0.3));
+    l.set_rates({0.3, 0.9, 0.8});
+    l.set_trace_cutoff(cutoff);
+    return l;
+  };
+  // Runs the sequence of seed 77 on `first` for its first `split` half-steps (restart / continue_step, then
+  // end_step / end_episode: 2 per step), then moves the state to `second`, which runs the rest; returns the learner
+  // that ran last.
+  auto run = [&](Learner& first, Learner& second, int split) -> Learner& {
+    Rng env(77);
+    Rng rng(78);
+    F current = random_state(env);
+    bool need_reinit = true;
+    Learner* active = &first;
+    int half = 0;
+    auto maybe_move = [&] {
+      if (half++ != split || active == &second) return;
+      embevo::StateWriter out;
+      first.save_state(out);
+      embevo::StateReader in(out.bytes());
+      second.load_state(in);
+      in.expect_end("learner");
+      active = &second;
+    };
+    for (int step = 0; step < kSteps; ++step) {
+      const bool reinit = need_reinit || embevo::bernoulli(env, 0.05);
+      if (reinit) current = random_state(env);
+      const double phi = embevo::uniform_real(env, -1.0, 1.0);
+      if (reinit) {
+        (void)active->restart(current, phi, rng);
+      } else {
+        (void)active->continue_step();
+      }
+      maybe_move();
+      const double reward = embevo::bernoulli(env, 0.3) ? embevo::normal(env, 0.0, 1.0) : 0.0;
+      const bool episode_ends = embevo::bernoulli(env, 0.02);
+      const F next = random_state(env);
+      const double phi_next = embevo::uniform_real(env, -1.0, 1.0);
+      if (episode_ends) {
+        active->end_episode(reward);
+        need_reinit = true;
+      } else {
+        current = next;
+        active->end_step(reward, current, phi_next, rng);
+        need_reinit = false;
+      }
+      maybe_move();
+    }
+    return *active;
+  };
+  for (const TraceKind kind : {TraceKind::replacing_with_clearing, TraceKind::replacing, TraceKind::accumulating}) {
+    for (const double cutoff : {0.0, 0.05}) {
+      Learner reference = make(kind, cutoff);
+      Learner unused(kFeatures, kind);
+      (void)run(reference, unused, -1);
+      for (const int split : {2 * kSplit, 2 * kSplit + 1}) {  // after an end_step; after a restart/continue_step
+        CAPTURE(static_cast<int>(kind), cutoff, split);
+        Learner a = make(kind, cutoff);
+        Learner b(kFeatures, kind, embevo::BoltzmannPolicy(5.0));
+        b.set_rates({0.01, 0.5, 0.5});
+        const Learner& last = run(a, b, split);
+        REQUIRE(&last == &b);
+        CHECK(b.weights() == reference.weights());
+        CHECK(b.traces() == reference.traces());
+        CHECK(b.action() == reference.action());
+        CHECK(b.active_trace_rows() == reference.active_trace_rows());
+        CHECK(b.weights().cwiseAbs().maxCoeff() > 0.0);
+        embevo::StateWriter from_b;
+        embevo::StateWriter from_reference;
+        b.save_state(from_b);
+        reference.save_state(from_reference);
+        CHECK(from_b.bytes() == from_reference.bytes());
+      }
+    }
+  }
+}
+
+TEST_CASE("load_state refuses a state of another size or kind, and a short one") {
+  using Learner = SarsaLambda<3, 3>;
+  Learner a(15, TraceKind::replacing_with_clearing);
+  a.set_rates({0.3, 0.9, 0.8});
+  embevo::StateWriter out;
+  a.save_state(out);
+  Learner other_size(16, TraceKind::replacing_with_clearing);
+  embevo::StateReader in1(out.bytes());
+  CHECK_THROWS_WITH(other_size.load_state(in1), Catch::Contains("SarsaLambda num_features"));
+  Learner other_kind(15, TraceKind::replacing);
+  embevo::StateReader in2(out.bytes());
+  CHECK_THROWS_WITH(other_kind.load_state(in2), Catch::Contains("SarsaLambda trace kind"));
+  Learner same(15, TraceKind::replacing_with_clearing);
+  const std::string cut = out.bytes().substr(0, out.bytes().size() - 1);
+  embevo::StateReader in3(cut);
+  CHECK_THROWS_AS(same.load_state(in3), embevo::StateError);
 }

@@ -97,7 +97,8 @@ inline std::vector<BadCommandLine> bad_command_lines(std::uint64_t seed) {
         cases.push_back({program, with_base({f, std::to_string(embevo::uniform_int(rng, 100000000, 2000000000)) +
                                                    "000000000000"}),
                          f});
-        if (f != "--seed" && f != "--steps" && f != "--save-every") cases.push_back({program, with_base({f, "0"}), f});
+        const bool zero_allowed = f == "--seed" || f == "--steps" || f == "--save-every" || f == "--checkpoint-every";
+        if (!zero_allowed) cases.push_back({program, with_base({f, "0"}), f});
       } else if (f == "--selection") {
         for (const char* v : {"random", "Embodied", "both ", "embodied,centralized"}) cases.push_back({program, with_base({f, v}), f});
       } else if (f == "--record-selection") {

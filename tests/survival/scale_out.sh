@@ -19,7 +19,8 @@ shift
 # EMBEVO_SCALE_OUT_FLAGS replaces them, e.g. with the issue's "--selection both --runs 3 --generations 40
 # --seed 21 --threads 2 --quiet".
 flags=(--selection both --runs 3 --generations 4 --agents 3 --seed 21 --threads 2 --quiet)
-[[ $mode == kill ]] && flags=(--selection both --runs 3 --generations 12 --agents 4 --seed 21 --threads 2 --quiet)
+[[ $mode == kill ]] && flags=(--selection both --runs 3 --generations 12 --agents 4 --seed 21 --threads 2
+                              --checkpoint-every 2 --quiet)
 if [[ -n ${EMBEVO_SCALE_OUT_FLAGS:-} ]]; then read -r -a flags <<<"$EMBEVO_SCALE_OUT_FLAGS"; fi
 
 same_job() {  # same_job A B: the same files, byte-identical except the wall-clock lines
@@ -84,6 +85,18 @@ case "$mode" in
       kill -9 "$pid" 2>/dev/null || true
       wait "$pid" 2>/dev/null || true
       finished=$(ls "$job/runs" 2>/dev/null | grep -c '\.json$' || true)
+      checkpoints=$(ls "$job/checkpoints" 2>/dev/null | grep -c '\.ckpt$' || true)
+      if (( checkpoints > 0 )) && [[ -z ${tampered:-} ]]; then
+        # A damaged checkpoint (one byte of its state changed) is refused with one line, and nothing runs.
+        tampered="$dir/tampered"
+        rm -rf "$tampered"
+        cp -r "$job" "$tampered"
+        file=$(ls "$tampered"/checkpoints/*.ckpt | head -1)
+        size=$(stat -c %s "$file")
+        printf 'X' | dd of="$file" bs=1 seek=$((size / 2)) conv=notrunc status=none
+        refused "a checkpoint whose checksum matches its bytes" "" "$survival" --resume "$tampered"
+        echo "a damaged checkpoint: refused"
+      fi
       if (( i == 1 )); then
         # The first resume is itself killed halfway, then resumed again.
         "$survival" --resume "$job" --quiet 2>/dev/null &
@@ -94,7 +107,8 @@ case "$mode" in
       fi
       "$survival" --resume "$job" --quiet 2>/dev/null
       same_job "$dir/one" "$job"
-      echo "kill $i at ${delay_ms} ms of ${duration_ms} ms: $finished run(s) finished before it; resumed: identical"
+      echo "kill $i at ${delay_ms} ms of ${duration_ms} ms: $finished run(s) finished and $checkpoints checkpoint(s)" \
+        "before it; resumed: identical"
     done
     ;;
 
@@ -119,6 +133,10 @@ case "$mode" in
       "$survival" --merge "$dir/e_a1" "$dir/e_none" --out "$dir/e_out"
     refused "--shard: expected K/N" "$dir/e_out" "$survival" "${flags[@]}" --shard 3/2 --out "$dir/e_out"
     refused "--shard: expected K/N" "$dir/e_out" "$survival" "${flags[@]}" --shard 1/ --out "$dir/e_out"
+    refused "--checkpoint-every: cannot be given with --record" "$dir/e_out" \
+      "$survival" "${flags[@]}" --checkpoint-every 2 --record "$dir/e_r.replay" --out "$dir/e_out"
+    refused "--checkpoint-every: expected an integer in [0, 1000000]" "$dir/e_out" \
+      "$survival" "${flags[@]}" --checkpoint-every -1 --out "$dir/e_out"
     refused "--record: cannot be given with --shard" "$dir/e_out" \
       "$survival" "${flags[@]}" --shard 1/2 --record "$dir/e_r.replay" --out "$dir/e_out"
     refused "expected the folder of a survival job to resume" "" "$survival" --resume "$dir/e_none"
@@ -191,6 +209,24 @@ EOF
     rm -f "$dir/mpi/runs/embodied_run001.json" "$dir/mpi/summary.json" "$dir/mpi/generations.csv"
     "$mpiexec" "${mpi_flags[@]}" -np 3 "$survival_mpi" --resume "$dir/mpi" --quiet 2>/dev/null
     same_job "$dir/one" "$dir/mpi"
+    # Checkpoints on 3 ranks: a job that checkpoints every generation = survival's with the same flags; the same
+    # job killed (every process, kill -9) once a checkpoint is in its folder, then resumed on 3 ranks, too.
+    rm -rf "$dir/one_ck" "$dir/mpi_ck" "$dir/mpi_ck_killed"
+    "$survival" "${flags[@]}" --checkpoint-every 1 --out "$dir/one_ck" 2>/dev/null
+    "$mpiexec" "${mpi_flags[@]}" -np 3 "$survival_mpi" "${flags[@]}" --checkpoint-every 1 --out "$dir/mpi_ck" 2>/dev/null
+    same_job "$dir/one_ck" "$dir/mpi_ck"
+    "$mpiexec" "${mpi_flags[@]}" -np 3 "$survival_mpi" "${flags[@]}" --checkpoint-every 1 \
+      --out "$dir/mpi_ck_killed" 2>/dev/null &
+    pid=$!
+    until compgen -G "$dir/mpi_ck_killed/checkpoints/*.ckpt" >/dev/null || ! kill -0 "$pid" 2>/dev/null; do
+      sleep 0.002
+    done
+    pkill -9 -f -- "--out $dir/mpi_ck_killed" || true
+    wait "$pid" 2>/dev/null || true
+    checkpoints=$(ls "$dir/mpi_ck_killed/checkpoints" 2>/dev/null | grep -c '\.ckpt$' || true)
+    "$mpiexec" "${mpi_flags[@]}" -np 3 "$survival_mpi" --resume "$dir/mpi_ck_killed" --quiet 2>/dev/null
+    same_job "$dir/one_ck" "$dir/mpi_ck_killed"
+    echo "mpi: killed with $checkpoints checkpoint(s) in the folder; resumed on 3 ranks: identical"
     # A sweep of 2 points on 3 ranks = the sweep by survival.
     echo '{"runs": 2, "points": [{"name": "a"}, {"name": "b", "config": {"run": {"seed": 8}}}]}' >"$dir/mpi_sweep.json"
     rm -rf "$dir/mpi_sweep_one" "$dir/mpi_sweep"

@@ -27,6 +27,7 @@
 #include "survival/arena/random_streams.hpp"
 #include "survival/arena/vision.hpp"
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/random/distributions.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
@@ -163,6 +164,73 @@ class Arena {
   void refresh_senses() noexcept {
     refresh_directions();
     sense();
+  }
+
+  // Everything that changes as the arena steps, saved between two steps for checkpoints
+  // (embevo/checkpoint/state_stream.hpp): the engines, the poses (and those before the last move), the packs,
+  // the body points, camera frames and memories, the LEDs and the last step's commands and events, the orders and
+  // the cached heading directions. The setup is the arena's configuration and is not saved: load_state is given
+  // an arena built with the same setup.
+  void save_state(embevo::StateWriter& out) const {
+    out.put(num_robots_);
+    out.put(world_rng_);
+    out.put(robot_rng_);
+    out.put(poses_);
+    out.put(before_);
+    batteries_.save_state(out);
+    out.put(bodies_);
+    for (const Percept& p : percepts_) {
+      for (const Sighting* seen : {&p.battery, &p.tail, &p.face}) {  // field by field: no padding bytes written
+        out.put(seen->visible);
+        out.put(seen->angle);
+        out.put(seen->distance);
+      }
+    }
+    out.put(battery_memory_);
+    out.put(robot_memory_);
+    out.put(led_on_);
+    out.put(initiates_);
+    out.put(receptive_);
+    out.put(magnet_on_);
+    out.put(stepped_initiates_);
+    out.put(stepped_magnet_);
+    out.put(captures_);
+    out.put(partner_);
+    out.put(order_);
+    out.put(directions_);
+    out.put(direction_bits_);
+    out.put(before_directions_);
+  }
+  void load_state(embevo::StateReader& in) {
+    embevo::expect_saved(in.get<int>("Arena robots"), num_robots_, "Arena robots");
+    in.get_into(world_rng_, "Arena");
+    in.get_into(robot_rng_, "Arena");
+    in.get_into(poses_, "Arena");
+    in.get_into(before_, "Arena");
+    batteries_.load_state(in);
+    in.get_into(bodies_, "Arena");
+    for (Percept& p : percepts_) {
+      for (Sighting* seen : {&p.battery, &p.tail, &p.face}) {
+        in.get_into(seen->visible, "Arena percepts");
+        in.get_into(seen->angle, "Arena percepts");
+        in.get_into(seen->distance, "Arena percepts");
+      }
+    }
+    in.get_into(battery_memory_, "Arena");
+    in.get_into(robot_memory_, "Arena");
+    in.get_into(led_on_, "Arena");
+    in.get_into(initiates_, "Arena");
+    in.get_into(receptive_, "Arena");
+    in.get_into(magnet_on_, "Arena");
+    in.get_into(stepped_initiates_, "Arena");
+    in.get_into(stepped_magnet_, "Arena");
+    in.get_into(captures_, "Arena");
+    in.get_into(partner_, "Arena");
+    in.get_into(order_, "Arena");
+    in.get_into(directions_, "Arena");
+    in.get_into(direction_bits_, "Arena");
+    in.get_into(before_directions_, "Arena");
+    arcs_.fill(&idle_arc_);  // between two steps every robot is uncommanded (resolve_events)
   }
 
   // --- what happened and what is seen ---

@@ -16,6 +16,7 @@
 #include "survival/arena/geometry.hpp"
 #include "survival/arena/motion.hpp"
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/random/distributions.hpp>
 
 #include <algorithm>
@@ -82,6 +83,10 @@ class BatteryField {
 
   [[nodiscard]] const BatteryConfig& config() const noexcept { return config_; }
   [[nodiscard]] int count() const noexcept { return config_.count; }
+
+  // The packs' positions, for checkpoints (embevo/checkpoint/state_stream.hpp).
+  void save_state(embevo::StateWriter& out) const { out.put(positions_); }
+  void load_state(embevo::StateReader& in) { in.get_into(positions_, "BatteryField positions"); }
   [[nodiscard]] Vec2 position(int battery) const noexcept {
     assert(battery >= 0 && battery < count());
     return positions_[static_cast<std::size_t>(battery)];

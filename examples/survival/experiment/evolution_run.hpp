@@ -8,6 +8,7 @@
 #include "survival/replay/evolution_replay.hpp"
 #include "survival/task/survival_world.hpp"
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/evolution/embodied_evolution.hpp>
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/evolution/observer.hpp>
@@ -196,7 +197,65 @@ class RunRecorder {
     pending_.erase(it);
   }
 
+  // The rows and populations the run has so far and the generations still pending, for checkpoints
+  // (embevo::CheckpointableObserver); load_state restores them into the result this recorder fills.
+  void save_state(embevo::StateWriter& out) const {
+    out.put_span(std::span<const GenerationRow>(result_->rows));
+    out.put<std::uint64_t>(result_->populations.size());
+    for (const SavedPopulation& p : result_->populations) {
+      out.put(p.generation);
+      save_agents(out, p.agents, p.genotypes);
+    }
+    out.put<std::uint64_t>(pending_.size());
+    for (const auto& [generation, p] : pending_) {
+      out.put(generation);
+      save_agents(out, p.agents, p.genotypes);
+    }
+  }
+  void load_state(embevo::StateReader& in) {
+    const auto generations = static_cast<std::size_t>(config_->evolution.generations);
+    in.get_vector(result_->rows, generations, "RunRecorder rows");
+    result_->populations.resize(in.get_count(generations, "RunRecorder populations"));
+    for (SavedPopulation& p : result_->populations) {
+      in.get_into(p.generation, "RunRecorder populations");
+      load_agents(in, p.agents, p.genotypes);
+    }
+    pending_.clear();
+    const std::size_t pending = in.get_count(generations, "RunRecorder pending");
+    for (std::size_t k = 0; k < pending; ++k) {
+      const int generation = in.get<int>("RunRecorder pending");
+      Pending& p = pending_[generation];
+      load_agents(in, p.agents, p.genotypes);
+    }
+  }
+
  private:
+  static void save_agents(embevo::StateWriter& out, const std::vector<AgentSummary>& agents,
+                          const std::vector<embevo::Genotype>& genotypes) {
+    out.put<std::uint64_t>(agents.size());
+    for (const AgentSummary& a : agents) {  // field by field: no padding bytes written
+      for (const int v : {a.robot, a.index, a.matings, a.reproductive_matings, a.batteries, a.steps_lived}) out.put(v);
+      out.put(a.survived);
+      for (const double v : {a.alpha, a.gamma, a.lambda, a.tau}) out.put(v);
+    }
+    out.put<std::uint64_t>(genotypes.size());
+    for (const auto& g : genotypes) out.put_span(std::span<const double>(g));
+  }
+  static void load_agents(embevo::StateReader& in, std::vector<AgentSummary>& agents,
+                          std::vector<embevo::Genotype>& genotypes) {
+    constexpr std::size_t limit = std::size_t{1} << 24;
+    agents.resize(in.get_count(limit, "RunRecorder agents"));
+    for (AgentSummary& a : agents) {
+      for (int* v : {&a.robot, &a.index, &a.matings, &a.reproductive_matings, &a.batteries, &a.steps_lived}) {
+        in.get_into(*v, "RunRecorder agents");
+      }
+      in.get_into(a.survived, "RunRecorder agents");
+      for (double* v : {&a.alpha, &a.gamma, &a.lambda, &a.tau}) in.get_into(*v, "RunRecorder agents");
+    }
+    genotypes.resize(in.get_count(limit, "RunRecorder genotypes"));
+    for (auto& g : genotypes) in.get_vector(g, limit, "RunRecorder genotype");
+  }
+
   struct Pending {
     std::vector<AgentSummary> agents;
     std::vector<embevo::Genotype> genotypes;
@@ -214,6 +273,15 @@ class RunRecorder {
   std::map<int, Pending> pending_;
 };
 
+// Checkpoints of one run (experiment/run_checkpoint.hpp keeps them in files): every `every` completed
+// generations (before the last), `save(generation, state)` receives the run's whole state between two steps; a
+// run given `resume` (such a state) continues from it instead of from its start, with the same results.
+struct RunCheckpoints {
+  int every = 0;  // 0: no checkpoints
+  std::function<void(int generation, const std::string& state)> save;
+  std::string resume;  // "": from the start
+};
+
 // The seeds of run k (run_seed, then world_seed and evolution_seed) are in arena/random_streams.hpp.
 
 // Runs one evolutionary run to its last generation from the run's own seed `seed` (the world's and the scheduler's
@@ -224,7 +292,8 @@ class RunRecorder {
 inline RunResult run_evolution_from_seed(const SurvivalConfig& config, int run, std::uint64_t seed,
                                          RunProgress* progress = nullptr,
                                          std::span<const embevo::Genotype> initial_population = {},
-                                         EvolutionReplay* replay = nullptr) {
+                                         EvolutionReplay* replay = nullptr,
+                                         const RunCheckpoints* checkpoints = nullptr) {
   RunResult result;
   result.run = run;
   result.selection = std::string(embevo::selection_scheme_name(config.evolution.selection));
@@ -236,7 +305,27 @@ inline RunResult run_evolution_from_seed(const SurvivalConfig& config, int run, 
   embevo::EmbodiedEvolution<SurvivalWorld, embevo::EnergyProportionalReproduction, RunRecorder> evolution(
       world, layout, config.evolution, evolution_seed(result.seed), {}, recorder);
   if (!initial_population.empty()) evolution.set_population(initial_population);
-  if (replay == nullptr) {
+  double earlier_seconds = 0.0;  // a resumed run's wall time before its checkpoint
+  const auto elapsed = [&] {
+    return earlier_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (checkpoints != nullptr && !checkpoints->resume.empty()) {
+    embevo::StateReader in(checkpoints->resume);
+    in.get_into(earlier_seconds, "run state");
+    evolution.load_state(in);
+    in.expect_end("run state");
+  }
+  if (replay == nullptr && checkpoints != nullptr && checkpoints->every > 0) {
+    const int every = checkpoints->every;
+    embevo::EvolutionResult evolved = evolution.run([&](int generation, std::int64_t /*agent_steps*/) {
+      if (generation % every != 0 || generation >= config.evolution.generations) return;
+      embevo::StateWriter out;
+      out.put(elapsed());
+      evolution.save_state(out);
+      checkpoints->save(generation, out.bytes());
+    });
+    result.final_population = std::move(evolved.final_population);
+  } else if (replay == nullptr) {
     embevo::EvolutionResult evolved = evolution.run();
     result.final_population = std::move(evolved.final_population);
   } else {
@@ -249,15 +338,16 @@ inline RunResult run_evolution_from_seed(const SurvivalConfig& config, int run, 
     result.final_population.assign(evolved.begin(), evolved.end());
   }
   result.agent_steps = evolution.agent_steps();
-  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_seconds = elapsed();
   return result;
 }
 
 // Run k of the master seed config.run.seed: run_evolution_from_seed with run_seed(config.run.seed, k).
 inline RunResult run_evolution(const SurvivalConfig& config, int run, RunProgress* progress = nullptr,
                                std::span<const embevo::Genotype> initial_population = {},
-                               EvolutionReplay* replay = nullptr) {
-  return run_evolution_from_seed(config, run, run_seed(config.run.seed, run), progress, initial_population, replay);
+                               EvolutionReplay* replay = nullptr, const RunCheckpoints* checkpoints = nullptr) {
+  return run_evolution_from_seed(config, run, run_seed(config.run.seed, run), progress, initial_population, replay,
+                                 checkpoints);
 }
 
 }  // namespace survival

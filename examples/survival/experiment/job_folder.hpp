@@ -75,6 +75,7 @@ struct JobSpec {
   Shard shard;                          // 1/1: the whole job
   bool record = false;                  // whether it records a replay (--record): such a job is not resumed
   std::string model;                    // the model fingerprint of the build that started it (model_fingerprint.hpp)
+  int checkpoint_every = 0;             // --checkpoint-every: generations between a run's checkpoints (0: none)
   friend bool operator==(const JobSpec&, const JobSpec&) = default;
 };
 
@@ -89,6 +90,7 @@ inline std::string job_json(const JobSpec& spec) {
   j["shard"] = {{"index", spec.shard.index}, {"count", spec.shard.count}};
   j["record"] = spec.record;
   j["model"] = spec.model;
+  if (spec.checkpoint_every > 0) j["checkpoint_every"] = spec.checkpoint_every;  // absent: none
   return j.dump(2) + "\n";
 }
 
@@ -119,9 +121,11 @@ inline JobSpec parse_job_json(const std::string& text, const std::string& shown)
     spec.shard = {j.at("shard").at("index").get<int>(), j.at("shard").at("count").get<int>()};
     spec.record = j.at("record").get<bool>();
     spec.model = j.at("model").get<std::string>();
+    spec.checkpoint_every = j.value("checkpoint_every", 0);
   } catch (const nlohmann::json::exception&) {
-    return bad("selections, threads, shard.index, shard.count, record and model");
+    return bad("selections, threads, shard.index, shard.count, record, model and an integer checkpoint_every");
   }
+  if (spec.checkpoint_every < 0) return bad("checkpoint_every >= 0");
   if (spec.selections.empty() || spec.threads < 1 || spec.shard.index < 1 || spec.shard.index > spec.shard.count ||
       spec.shard.count > kMaxShards) {
     return bad("at least one selection, threads >= 1 and 1 <= shard.index <= shard.count");

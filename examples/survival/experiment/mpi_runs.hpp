@@ -20,21 +20,62 @@
 #include <cstring>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace survival::mpi {
 
-enum Tag : int { kRequest = 1, kAssign = 2, kResult = 3 };
+enum Tag : int { kRequest = 1, kAssign = 2, kResult = 3, kCheckpoint = 4 };
 
-// A rank's compute threads: each takes a run index assigned to the rank, runs it and leaves its files.
+// A run's checkpoint made on some rank (RunCheckpoints, evolution_run.hpp), on its way to rank 0's folder.
+struct SavedCheckpoint {
+  int index = 0;  // the run's index in the run list
+  int generation = 0;
+  std::string state;
+};
+
+// The messages of the checkpoints: a run handed out with the state it resumes from (kAssign: index, then the
+// state, empty for a run from its start), and a checkpoint sent to rank 0 (kCheckpoint: index, generation, state).
+inline std::string pack_assignment(int index, const std::string& resume) {
+  std::string bytes(sizeof(int), '\0');
+  std::memcpy(bytes.data(), &index, sizeof(int));
+  return bytes + resume;
+}
+inline std::pair<int, std::string> unpack_assignment(const std::string& bytes) {
+  if (bytes.size() < sizeof(int)) throw std::runtime_error("survival_mpi: a run's assignment message is too short");
+  int index = 0;
+  std::memcpy(&index, bytes.data(), sizeof(int));
+  return {index, bytes.substr(sizeof(int))};
+}
+inline std::string pack_checkpoint(const SavedCheckpoint& c) {
+  std::string bytes(2 * sizeof(int), '\0');
+  std::memcpy(bytes.data(), &c.index, sizeof(int));
+  std::memcpy(bytes.data() + sizeof(int), &c.generation, sizeof(int));
+  return bytes + c.state;
+}
+inline SavedCheckpoint unpack_checkpoint(const std::string& bytes) {
+  if (bytes.size() < 2 * sizeof(int)) throw std::runtime_error("survival_mpi: a checkpoint message is too short");
+  SavedCheckpoint c;
+  std::memcpy(&c.index, bytes.data(), sizeof(int));
+  std::memcpy(&c.generation, bytes.data() + sizeof(int), sizeof(int));
+  c.state = bytes.substr(2 * sizeof(int));
+  return c;
+}
+
+// A rank's compute threads: each takes a run index assigned to the rank (with the state it resumes from), runs it
+// and leaves its files. Every `checkpoint_every` generations a run's state goes to `save` from the run's thread
+// (rank 0 writes the file itself) or, without `save`, into a queue the rank's main thread sends to rank 0.
 class RankWorkers {
  public:
-  RankWorkers(const std::vector<RunJob>& runs, int threads) : runs_(runs), idle_(threads) {
+  RankWorkers(const std::vector<RunJob>& runs, int threads, int checkpoint_every = 0,
+              std::function<void(const SavedCheckpoint&)> save = {})
+      : runs_(runs), idle_(threads), checkpoint_every_(checkpoint_every), save_(std::move(save)) {
     for (int t = 0; t < threads; ++t) threads_.emplace_back([this] { work(); });
   }
   RankWorkers(const RankWorkers&) = delete;
@@ -55,14 +96,23 @@ class RankWorkers {
   }
   [[nodiscard]] bool busy() {
     std::lock_guard<std::mutex> guard(lock_);
-    return idle_ < static_cast<int>(threads_.size()) || !assigned_.empty() || !done_.empty();
+    return idle_ < static_cast<int>(threads_.size()) || !assigned_.empty() || !done_.empty() || !saved_.empty();
   }
-  void assign(int index) {
+  void assign(int index, std::string resume = {}) {
     {
       std::lock_guard<std::mutex> guard(lock_);
-      assigned_.push_back(index);
+      assigned_.push_back({index, std::move(resume)});
     }
     wake_.notify_one();
+  }
+  // A checkpoint to send, if any (queued only without `save`). Taken before the runs' results: a run's
+  // checkpoints are queued before it finishes, so rank 0 receives them before its files.
+  bool take_checkpoint(SavedCheckpoint& out) {
+    std::lock_guard<std::mutex> guard(lock_);
+    if (saved_.empty()) return false;
+    out = std::move(saved_.front());
+    saved_.pop_front();
+    return true;
   }
   // A finished run, if any; rethrows a run's failure.
   bool take(FinishedRun& out) {
@@ -78,19 +128,30 @@ class RankWorkers {
   void work() {
     for (;;) {
       int index = -1;
+      RunCheckpoints checkpoints;
       {
         std::unique_lock<std::mutex> guard(lock_);
         wake_.wait(guard, [&] { return closed_ || !assigned_.empty(); });
         if (assigned_.empty()) return;
-        index = assigned_.front();
+        index = assigned_.front().first;
+        checkpoints.resume = std::move(assigned_.front().second);
         assigned_.pop_front();
         --idle_;
       }
+      checkpoints.every = checkpoint_every_;
+      checkpoints.save = [&](int generation, const std::string& state) {
+        if (save_) {
+          save_({index, generation, state});
+          return;
+        }
+        std::lock_guard<std::mutex> guard(lock_);
+        saved_.push_back({index, generation, state});
+      };
       FinishedRun finished;
       std::exception_ptr failure;
       try {
         const RunJob& job = runs_.at(static_cast<std::size_t>(index));
-        const RunResult r = run_evolution(job.config, job.run);
+        const RunResult r = run_evolution(job.config, job.run, nullptr, {}, nullptr, &checkpoints);
         finished = {index, r.agent_steps, run_output_files(r, paper_genotype_layout(job.config.genotype))};
       } catch (...) {
         failure = std::current_exception();
@@ -105,10 +166,13 @@ class RankWorkers {
   const std::vector<RunJob>& runs_;
   std::mutex lock_;
   std::condition_variable wake_;
-  std::deque<int> assigned_;
+  std::deque<std::pair<int, std::string>> assigned_;  // (run index, the state it resumes from)
   std::deque<FinishedRun> done_;
+  std::deque<SavedCheckpoint> saved_;
   std::exception_ptr failure_;
   int idle_;
+  int checkpoint_every_;
+  std::function<void(const SavedCheckpoint&)> save_;
   bool closed_ = false;
   std::vector<std::thread> threads_;
 };
@@ -122,18 +186,31 @@ inline void send_bytes(const std::string& bytes, int to, int tag) {
   MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
 }
 
-// Rank 0: hands out `pending` (indices into `runs`) to itself and to ranks 1..size-1, and gives every finished
-// run's files to `write(run)`, in the order they arrive. Returns when all are written and every rank was told
-// that no run is left.
+// How rank 0 keeps the runs' checkpoints: every `every` generations (0: none); `resume(index)` is the state run
+// `index` resumes from ("" : its start); `save(checkpoint)` writes one (called from any thread).
+struct CheckpointStore {
+  int every = 0;
+  std::function<std::string(int)> resume;
+  std::function<void(const SavedCheckpoint&)> save;
+};
+
+// Rank 0: hands out `pending` (indices into `runs`) to itself and to ranks 1..size-1, each with the state it
+// resumes from, writes the checkpoints they send, and gives every finished run's files to `write(run)`, in the
+// order they arrive. Returns when all are written and every rank was told that no run is left.
 template <class Write>
-void coordinate(const std::vector<RunJob>& runs, const std::vector<int>& pending, int threads, int size, Write&& write) {
-  RankWorkers local(runs, threads);
+void coordinate(const std::vector<RunJob>& runs, const std::vector<int>& pending, int threads, int size,
+                const CheckpointStore& store, Write&& write) {
+  RankWorkers local(runs, threads, store.every, store.save);
+  const auto resume = [&](int index) { return store.resume ? store.resume(index) : std::string(); };
   std::size_t next = 0;
   std::size_t written = 0;
   int released = 0;  // ranks told that no run is left
   while (written < pending.size() || released < size - 1) {
     bool progressed = false;
-    while (next < pending.size() && local.free_threads() > 0) local.assign(pending[next++]);
+    while (next < pending.size() && local.free_threads() > 0) {
+      const int index = pending[next++];
+      local.assign(index, resume(index));
+    }
     FinishedRun run;
     while (local.take(run)) {
       write(run);
@@ -151,7 +228,9 @@ void coordinate(const std::vector<RunJob>& runs, const std::vector<int>& pending
       if (status.MPI_TAG == kRequest) {
         const int reply = next < pending.size() ? pending[next++] : -1;
         if (reply < 0) ++released;
-        MPI_Send(&reply, 1, MPI_INT, status.MPI_SOURCE, kAssign, MPI_COMM_WORLD);
+        send_bytes(pack_assignment(reply, reply < 0 ? std::string() : resume(reply)), status.MPI_SOURCE, kAssign);
+      } else if (status.MPI_TAG == kCheckpoint) {
+        if (store.save) store.save(unpack_checkpoint(bytes));
       } else if (status.MPI_TAG == kResult) {
         write(unpack(bytes));
         ++written;
@@ -164,26 +243,35 @@ void coordinate(const std::vector<RunJob>& runs, const std::vector<int>& pending
 
 // Ranks 1..size-1: asks rank 0 for a run whenever a thread is free, runs it, sends its files back; returns once
 // rank 0 has no run left and every run of this rank has been sent.
-inline void serve(const std::vector<RunJob>& runs, int threads) {
-  RankWorkers local(runs, threads);
+inline void serve(const std::vector<RunJob>& runs, int threads, int checkpoint_every) {
+  RankWorkers local(runs, threads, checkpoint_every);
   bool more = true;
   for (;;) {
     bool progressed = false;
     while (more && local.free_threads() > 0) {
       const char nothing = 0;
       MPI_Send(&nothing, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
-      int reply = -1;
       int flag = 0;
-      MPI_Request request;
-      MPI_Irecv(&reply, 1, MPI_INT, 0, kAssign, MPI_COMM_WORLD, &request);
-      for (MPI_Test(&request, &flag, MPI_STATUS_IGNORE); flag == 0; MPI_Test(&request, &flag, MPI_STATUS_IGNORE)) {
+      MPI_Status status;
+      for (MPI_Iprobe(0, kAssign, MPI_COMM_WORLD, &flag, &status); flag == 0;
+           MPI_Iprobe(0, kAssign, MPI_COMM_WORLD, &flag, &status)) {
         nap();
       }
+      int count = 0;
+      MPI_Get_count(&status, MPI_BYTE, &count);
+      std::string bytes(static_cast<std::size_t>(count), '\0');
+      MPI_Recv(bytes.data(), count, MPI_BYTE, 0, kAssign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      auto [reply, resume] = unpack_assignment(bytes);
       if (reply < 0) {
         more = false;
       } else {
-        local.assign(reply);
+        local.assign(reply, std::move(resume));
       }
+      progressed = true;
+    }
+    SavedCheckpoint checkpoint;
+    while (local.take_checkpoint(checkpoint)) {
+      send_bytes(pack_checkpoint(checkpoint), 0, kCheckpoint);
       progressed = true;
     }
     FinishedRun run;

@@ -59,12 +59,17 @@ inline std::string format_duration(double seconds) {
 
 }  // namespace detail
 
+// A run's checkpoints (RunCheckpoints: how often, where they go, the state to resume from), asked for as the
+// run starts on its thread.
+using CheckpointsFor = std::function<RunCheckpoints(const RunJob&)>;
+
 // Runs every job; `on_done(job, result)` is called (under a lock, in completion order) as each run finishes,
 // e.g. to write its files. Returns the results in job order; with `keep_results` false, empty results instead
 // (a caller that wrote each run's files in on_done need not hold thousands of runs' populations in memory).
+// With `checkpoints_for`, each run checkpoints (and resumes) as it says.
 inline std::vector<RunResult> run_jobs(const std::vector<RunJob>& jobs, int threads, bool quiet,
                                        const std::function<void(const RunJob&, const RunResult&)>& on_done,
-                                       bool keep_results = true) {
+                                       bool keep_results = true, const CheckpointsFor& checkpoints_for = {}) {
   const std::size_t n = jobs.size();
   std::vector<RunResult> results(n);
   std::vector<std::unique_ptr<RunProgress>> progress;
@@ -79,7 +84,10 @@ inline std::vector<RunResult> run_jobs(const std::vector<RunJob>& jobs, int thre
       const std::size_t i = next.fetch_add(1);
       if (i >= n) return;
       try {
-        RunResult r = run_evolution(jobs[i].config, jobs[i].run, progress[i].get(), {}, jobs[i].replay);
+        RunCheckpoints checkpoints;
+        if (checkpoints_for) checkpoints = checkpoints_for(jobs[i]);
+        RunResult r = run_evolution(jobs[i].config, jobs[i].run, progress[i].get(), {}, jobs[i].replay,
+                                    checkpoints_for ? &checkpoints : nullptr);
         std::lock_guard<std::mutex> guard(lock);
         if (on_done) on_done(jobs[i], r);
         if (keep_results) results[i] = std::move(r);

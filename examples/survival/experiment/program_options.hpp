@@ -24,6 +24,7 @@ struct ProgramOptions {
   std::string resume;     // --resume DIR
   std::string sweep;      // --sweep FILE
   std::vector<std::string> merge;  // --merge DIR...
+  int checkpoint_every = 0;        // --checkpoint-every N; 0: no checkpoints
   // survival, transfer: the replay to record (--record*; settled by check_replay_options)
   ReplayRequest record;
   std::string record_shaping = "on";  // transfer's --record-shaping
@@ -81,6 +82,9 @@ inline std::string program_description(const std::string& program) {
   }
   throw std::logic_error("no program " + program);
 }
+
+// The largest --checkpoint-every.
+inline constexpr int kMaxCheckpointEvery = 1000000;
 
 // The most shard folders --merge takes.
 inline constexpr int kMaxMergedShards = 100000;
@@ -167,9 +171,12 @@ inline void define_program(const std::string& program, CommandLine& cli, Program
                  "run a sweep: a job per named point of FILE (config overrides over the resolved config, times the "
                  "runs per point), each in a sub-folder of --out named after it (docs/CLUSTER.md)",
                  "a file name");
+    cli.add_integer("--checkpoint-every", o.checkpoint_every, 0, kMaxCheckpointEvery, "N",
+                    "save each unfinished run's whole state every N generations (in --out/checkpoints/), so that "
+                    "--resume goes on from there; 0: none (docs/checkpoints.md)");
     cli.add_text("--resume", o.resume, "DIR",
                  "finish the job in DIR (killed or preempted): its config and flags from DIR, its finished runs "
-                 "kept, the others run again; only --quiet may be given with it",
+                 "kept, the others from their last checkpoint or their start; only --quiet may be given with it",
                  "a folder name");
     cli.add_texts("--merge", o.merge, "DIR...",
                   "join the folders of a job's shards (--shard K/N) into --out, the files the whole job would have "

@@ -15,6 +15,7 @@
 #include "survival/experiment/parallel_runs.hpp"
 #include "survival/experiment/preflight.hpp"
 #include "survival/experiment/program_options.hpp"
+#include "survival/experiment/run_checkpoint.hpp"
 #include "survival/experiment/sweep_file.hpp"
 #include "survival/input/read_file.hpp"
 #include "survival/input/text.hpp"
@@ -64,24 +65,54 @@ inline void check_jobs_runnable(const std::vector<RunJob>& jobs) {
   }
 }
 
-// Runs `pending` on `threads` threads, writing each run's files into OUT/job.folder as the run finishes.
-// Returns the agent-steps computed.
+// A job's runs' checkpoints (run_checkpoint.hpp) in OUT/FOLDER/checkpoints/: every `every` generations (0: none),
+// and a run whose checkpoint is there goes on from it.
+struct JobCheckpoints {
+  int every = 0;
+  std::string model;  // model_fingerprint(), computed once
+};
+
+// What a run of the job in `out` checkpoints and resumes from.
+inline RunCheckpoints run_checkpoints(const std::filesystem::path& out, const RunJob& job, const JobCheckpoints& c) {
+  RunCheckpoints run;
+  const auto file = checkpoint_file(out / job.folder, job);
+  const CheckpointIdentity id = checkpoint_identity(job, c.model);
+  std::error_code error;
+  if (std::filesystem::exists(file, error)) run.resume = read_checkpoint(file, id).state;
+  run.every = c.every;
+  run.save = [file, id](int generation, const std::string& state) { write_checkpoint(file, id, generation, state); };
+  return run;
+}
+
+// A finished run's checkpoint is no longer needed (its files are written).
+inline void remove_checkpoint(const std::filesystem::path& out, const RunJob& job) {
+  std::error_code error;
+  (void)std::filesystem::remove(checkpoint_file(out / job.folder, job), error);
+}
+
+// Runs `pending` on `threads` threads, writing each run's files into OUT/job.folder as the run finishes (then
+// removing its checkpoint). Returns the agent-steps computed.
 inline std::int64_t run_pending(const std::filesystem::path& out, const std::vector<RunJob>& pending, int threads,
-                                bool quiet) {
+                                bool quiet, const JobCheckpoints& checkpoints = {}) {
   std::int64_t steps = 0;
+  CheckpointsFor checkpoints_for;
+  if (!checkpoints.model.empty()) {
+    checkpoints_for = [&](const RunJob& job) { return run_checkpoints(out, job, checkpoints); };
+  }
   (void)run_jobs(
       pending, threads, quiet,
       [&](const RunJob& job, const RunResult& r) {
         write_output_files(out / job.folder, run_output_files(r, paper_genotype_layout(job.config.genotype)));
+        if (checkpoints_for) remove_checkpoint(out, job);
         steps += r.agent_steps;
       },
-      /*keep_results=*/false);
+      /*keep_results=*/false, checkpoints_for);
   return steps;
 }
 
 // The temporaries a killed job left in its folder and its runs/ and populations/.
 inline void remove_job_temporaries(const std::filesystem::path& folder) {
-  for (const char* sub : {"", "runs", "populations"}) {
+  for (const char* sub : {"", "runs", "populations", kCheckpointFolder}) {
     std::error_code error;
     const auto dir = std::string(sub).empty() ? folder : folder / sub;
     if (std::filesystem::is_directory(dir, error)) (void)remove_stale_temporaries(dir, true);
@@ -131,6 +162,7 @@ struct JobRun {
   std::vector<RunJob> pending;  // the parts' unfinished runs, in part order
   OutputFolder out;
   int threads = 1;
+  JobCheckpoints checkpoints;  // the job's --checkpoint-every, and the model fingerprint its checkpoints carry
 };
 
 namespace detail {
@@ -179,6 +211,10 @@ inline JobRun start_new_job(const CommandLine& cli, const ProgramOptions& o, Pro
   if (o.record.enabled() && !o.sweep.empty()) {
     throw InputError("--record: cannot be given with --sweep (record the run from a job of the point's config)");
   }
+  if (o.record.enabled() && o.checkpoint_every > 0) {
+    throw InputError("--checkpoint-every: cannot be given with --record (a job that records a replay is not "
+                     "resumed, so its checkpoints would serve nothing)");
+  }
   const std::string model = model_fingerprint();
   const auto spec_of = [&](const SurvivalConfig& config) {
     JobSpec spec;
@@ -187,6 +223,7 @@ inline JobRun start_new_job(const CommandLine& cli, const ProgramOptions& o, Pro
     spec.threads = base.run.threads;
     spec.shard = shard;
     spec.record = o.record.enabled();
+    spec.checkpoint_every = o.checkpoint_every;
     return spec;
   };
   std::vector<JobPart> parts;
@@ -208,7 +245,8 @@ inline JobRun start_new_job(const CommandLine& cli, const ProgramOptions& o, Pro
     }
   }
   if (!sweep) before_open(base, parts.front().jobs);
-  JobRun run{std::move(parts), {}, OutputFolder::open(cli.out(), cli.existing_output()), base.run.threads};
+  JobRun run{std::move(parts), {}, OutputFolder::open(cli.out(), cli.existing_output()), base.run.threads,
+             {o.checkpoint_every, o.checkpoint_every > 0 ? model : std::string()}};
   state.started = true;
   if (sweep) write_file_atomically(run.out / "sweep.json", sweep_json(*sweep));
   for (const auto& part : run.parts) detail::write_part_start(run.out, part);
@@ -242,10 +280,28 @@ inline JobRun resume_job(const std::filesystem::path& folder, ProgramState& stat
     add("");
   }
   for (const auto& part : parts) check_jobs_runnable(part.jobs);
-  JobRun run{std::move(parts), {}, OutputFolder::open(folder, ExistingOutput::resume, "--resume"), 1};
+  // Every checkpoint of an unfinished run is read once here, so that one of another configuration, format or
+  // build, or a damaged one, stops the job before anything is written or run.
+  for (const auto& part : parts) {
+    for (const RunJob& j : part.jobs) {
+      const auto file = checkpoint_file(folder / part.folder, j);
+      std::error_code error;
+      if (std::filesystem::exists(file, error) && !run_finished(folder / part.folder, j)) {
+        (void)read_checkpoint(file, checkpoint_identity(j, model));
+      }
+    }
+  }
+  JobRun run{std::move(parts), {}, OutputFolder::open(folder, ExistingOutput::resume, "--resume"), 1,
+             {0, model}};
   state.started = true;
   run.threads = run.parts.front().config.run.threads;
-  for (const auto& part : run.parts) remove_job_temporaries(run.out.path() / part.folder);
+  run.checkpoints.every = run.parts.front().spec.checkpoint_every;
+  for (const auto& part : run.parts) {
+    remove_job_temporaries(run.out.path() / part.folder);
+    for (const RunJob& j : part.jobs) {  // a kill between a run's last file and its checkpoint's removal
+      if (run_finished(run.out.path() / part.folder, j)) remove_checkpoint(run.out.path(), j);
+    }
+  }
   run.pending = detail::all_pending(run.parts, run.out.path());
   return run;
 }
@@ -268,6 +324,8 @@ inline JobDone finish_job(JobRun& job, Runner&& runner) {
   std::size_t total = 0;
   for (const auto& part : job.parts) {
     write_job_outputs(job.out.path() / part.folder, part.config, part.spec, part.jobs, {wall, steps});
+    std::error_code error;  // every run is finished: the checkpoints' folder is empty
+    (void)std::filesystem::remove_all(job.out.path() / part.folder / kCheckpointFolder, error);
     total += part.jobs.size();
   }
   return {job.pending.size(), total - job.pending.size(), steps, wall};
@@ -359,6 +417,7 @@ inline MergePlan plan_merge(const std::vector<std::filesystem::path>& shards) {
     }
     JobSpec same = parts[i].spec;
     same.shard.index = first.spec.shard.index;
+    same.checkpoint_every = first.spec.checkpoint_every;  // checkpoints change no result
     if (!(same == first.spec)) {
       throw InputError(shown + "/job.json: expected the flags of " + name0 +
                        "/job.json (the same --selection, --threads and shard count N of --shard K/N), but they differ");

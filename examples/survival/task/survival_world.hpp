@@ -19,6 +19,7 @@
 #include "survival/task/genotype_layout.hpp"
 #include "survival/task/survival_agent.hpp"
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/evolution/world.hpp>
 #include <embevo/features/rbf_potential.hpp>
@@ -101,6 +102,46 @@ class SurvivalWorld {
     agent.module_switch = embevo::ModuleSwitch{};
     agent.last_world_step = -1;
     agent.mating.set_allowed_actions(embevo::all_actions);
+  }
+
+  // Checkpoints (embevo::CheckpointableWorld): the arena's state and the world's clock; an agent's learners,
+  // module switch, cooldown and the step's module and action. load_agent first rebuilds the agent's views of its
+  // genotype and its rates as begin_lifetime does, then restores the rest.
+  void save_state(embevo::StateWriter& out) const {
+    arena_.save_state(out);
+    out.put(rewards_);
+    out.put(world_steps_);
+  }
+  void load_state(embevo::StateReader& in) {
+    arena_.load_state(in);
+    in.get_into(rewards_, "SurvivalWorld");
+    in.get_into(world_steps_, "SurvivalWorld");
+  }
+  void save_agent(const Agent& agent, embevo::StateWriter& out) const {
+    agent.foraging.save_state(out);
+    agent.mating.save_state(out);
+    agent.module_switch.save_state(out);
+    out.put(agent.cooldown);
+    out.put(agent.shaping);
+    out.put(agent.module);
+    out.put(agent.action);
+    out.put(agent.last_world_step);
+  }
+  void load_agent(Agent& agent, const embevo::Genotype& genotype, embevo::AgentId id, embevo::StateReader& in) const {
+    begin_lifetime(agent, genotype, id);
+    agent.foraging.load_state(in);
+    agent.mating.load_state(in);
+    agent.module_switch.load_state(in);
+    const auto cooldown = in.get<MatingCooldown>("SurvivalAgent cooldown");
+    embevo::expect_saved(cooldown.steps(), agent.cooldown.steps(), "SurvivalAgent cooldown steps");
+    agent.cooldown = cooldown;
+    in.get_into(agent.shaping, "SurvivalAgent");
+    in.get_into(agent.module, "SurvivalAgent");
+    in.get_into(agent.action, "SurvivalAgent");
+    in.get_into(agent.last_world_step, "SurvivalAgent");
+    if (agent.module != foraging_module && agent.module != mating_module) {
+      throw embevo::StateError("SurvivalAgent: a module out of range");
+    }
   }
 
   void step(std::span<Slot> slots) {
@@ -324,7 +365,7 @@ class SurvivalWorld {
   std::array<CommandArc, kMatingActions> mating_arcs_{};
 };
 
-static_assert(embevo::EmbodiedWorld<SurvivalWorld>);
+static_assert(embevo::EmbodiedWorld<SurvivalWorld> && embevo::CheckpointableWorld<SurvivalWorld>);
 static_assert(std::tuple_size_v<decltype(TaskConfig::foraging_actions)> == kForagingActions &&
               std::tuple_size_v<decltype(TaskConfig::mating_actions)> == kMatingActions);
 

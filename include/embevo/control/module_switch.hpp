@@ -7,6 +7,8 @@
 // end of the previous one.
 #pragma once
 
+#include <embevo/checkpoint/state_stream.hpp>
+
 #include <cassert>
 
 namespace embevo {
@@ -26,6 +28,18 @@ class ModuleSwitch {
     first_step_ = false;
     current_ = module;
     return current_ != previous_;
+  }
+
+  // m, m_old and whether the next select() starts a time-sharing, for checkpoints (checkpoint/state_stream.hpp).
+  void save_state(StateWriter& out) const {
+    out.put(current_);
+    out.put(previous_);
+    out.put(first_step_);
+  }
+  void load_state(StateReader& in) {
+    in.get_into(current_, "ModuleSwitch");
+    in.get_into(previous_, "ModuleSwitch");
+    in.get_into(first_step_, "ModuleSwitch");
   }
 
   // m: the module selected by the last select(), -1 before any.

@@ -40,6 +40,7 @@
 //    changes. Each check is one compare per robot and step.
 #pragma once
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/evolution/centralized_selection.hpp>
 #include <embevo/evolution/config.hpp>
 #include <embevo/evolution/generation_report.hpp>
@@ -62,6 +63,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -269,6 +271,72 @@ class EmbodiedEvolution {
     return result();
   }
 
+  // The run's whole state between two steps, for checkpoints (checkpoint/state_stream.hpp): the engines, every
+  // genotype, energy, alive flag and counter, each robot's time-sharing order and position, the offspring lists,
+  // the final subpopulations saved so far, the pending generation summaries and the observer's state, every
+  // agent's controller state (World::save_agent) and the world's (World::save_state). A scheduler built with the
+  // same world configuration, layout, config and seed, given the saved state by load_state, continues bit for bit
+  // as the saved one would have: the same steps, draws, records and result.
+  void save_state(StateWriter& out) const
+    requires CheckpointableWorld<World>
+  {
+    static_assert(std::is_trivially_copyable_v<Reproduction> || std::is_empty_v<Reproduction>,
+                  "save_state writes ReprodCond() as its bytes");
+    out.put(kStateFormat);
+    out.put(num_robots_);
+    out.put(config_.num_virtual_agents);
+    out.put(layout_.size());
+    out.put(global_rng_);
+    for (const Genotype& g : genotypes_) out.put_span(std::span<const double>(g));
+    for (const Genotype& g : final_genotypes_) out.put_span(std::span<const double>(g));
+    out.put_raw(std::span<const double>(energy_));
+    out.put_raw(std::span<const unsigned char>(alive_));
+    out.put_raw(std::span<const AgentStats>(stats_));
+    out.put_raw(std::span<const int>(order_));
+    for (const RobotState& rs : robots_) rs.save_state(out);
+    for (const OffspringList& o : offspring_) o.save_state(out);
+    out.put(completed_generations_);
+    out.put(agent_steps_);
+    out.put(world_steps_);
+    if constexpr (!std::is_empty_v<Reproduction>) out.put(reproduction_);
+    report_.save_state(out);
+    for (const Agent& a : agents_) world_->save_agent(a, out);
+    world_->save_state(out);
+  }
+
+  // Restores what save_state wrote (see there). Throws StateError if the state is of another number of robots,
+  // agents or genes, or short; the scheduler is then unusable.
+  void load_state(StateReader& in)
+    requires CheckpointableWorld<World>
+  {
+    expect_saved(in.get<int>("EmbodiedEvolution format"), kStateFormat, "EmbodiedEvolution format");
+    expect_saved(in.get<int>("EmbodiedEvolution robots"), num_robots_, "EmbodiedEvolution robots");
+    expect_saved(in.get<int>("EmbodiedEvolution agents"), config_.num_virtual_agents, "EmbodiedEvolution agents");
+    expect_saved(in.get<int>("EmbodiedEvolution genes"), layout_.size(), "EmbodiedEvolution genes");
+    in.get_into(global_rng_, "EmbodiedEvolution");
+    const auto genes = static_cast<std::size_t>(layout_.size());
+    for (Genotype& g : genotypes_) in.get_exact(std::span<double>(g), "EmbodiedEvolution genotype");
+    for (Genotype& g : final_genotypes_) in.get_vector(g, genes, "EmbodiedEvolution final genotype");
+    in.get_raw(std::span<double>(energy_), "EmbodiedEvolution energies");
+    in.get_raw(std::span<unsigned char>(alive_), "EmbodiedEvolution alive flags");
+    in.get_raw(std::span<AgentStats>(stats_), "EmbodiedEvolution counters");
+    in.get_raw(std::span<int>(order_), "EmbodiedEvolution orders");
+    for (RobotState& rs : robots_) rs.load_state(in);
+    for (OffspringList& o : offspring_) o.load_state(in, genes);
+    in.get_into(completed_generations_, "EmbodiedEvolution");
+    in.get_into(agent_steps_, "EmbodiedEvolution");
+    in.get_into(world_steps_, "EmbodiedEvolution");
+    if constexpr (!std::is_empty_v<Reproduction>) in.get_into(reproduction_, "EmbodiedEvolution");
+    report_.load_state(in);
+    for (int r = 0; r < num_robots_; ++r) {
+      for (int n = 0; n < config_.num_virtual_agents; ++n) {
+        const std::size_t i = flat(r, n);
+        world_->load_agent(agents_[i], genotypes_[i], AgentId{r, n}, in);
+      }
+    }
+    world_->load_state(in);
+  }
+
   // N_sub, the world's num_robots().
   [[nodiscard]] int num_robots() const noexcept { return num_robots_; }
   // The configuration and the genotype layout the scheduler was built with.
@@ -365,6 +433,20 @@ class EmbodiedEvolution {
     int steps_left = 0;              // steps left in the current time-sharing
     int current = -1;                // controlling agent, -1 when idle
     bool first_step = false;         // the next step is the first of a time-sharing
+
+    // Field by field, so that no padding byte is written (a state saved twice gives the same bytes).
+    void save_state(StateWriter& out) const {
+      out.put(rng);
+      for (const int v : {generation, round, order_size, position, steps_left, current}) out.put(v);
+      out.put(first_step);
+    }
+    void load_state(StateReader& in) {
+      in.get_into(rng, "EmbodiedEvolution robot");
+      for (int* v : {&generation, &round, &order_size, &position, &steps_left, &current}) {
+        in.get_into(*v, "EmbodiedEvolution robot");
+      }
+      in.get_into(first_step, "EmbodiedEvolution robot");
+    }
   };
 
   static const EmbodiedEvolutionConfig& checked(const EmbodiedEvolutionConfig& config, int num_robots, int genes) {
@@ -495,6 +577,8 @@ class EmbodiedEvolution {
   [[nodiscard]] EvolutionResult result() const {
     return EvolutionResult{final_genotypes_, num_robots_, config_.num_virtual_agents, agent_steps_, world_steps_};
   }
+
+  static constexpr int kStateFormat = 1;  // save_state's layout; changed whenever it changes
 
   World* world_;
   GenotypeLayout layout_;

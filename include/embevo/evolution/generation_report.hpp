@@ -7,11 +7,13 @@
 // until every robot has (embodied_evolution.hpp), and its later generations are dropped here.
 #pragma once
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/evolution/observer.hpp>
 
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <type_traits>
 #include <utility>
 
 namespace embevo {
@@ -48,6 +50,40 @@ class GenerationReport {
       pending_.pop_front();
       ++first_pending_;
     }
+  }
+
+  // The pending summaries and, when it has them, the observer's save_state / load_state (CheckpointableObserver),
+  // for checkpoints. An observer without them must hold no state (std::is_empty_v), or a restored run would
+  // report what it lost.
+  void save_state(StateWriter& out) const {
+    static_assert(CheckpointableObserver<Observer> || std::is_empty_v<Observer>,
+                  "a stateful observer needs save_state(StateWriter&) const and load_state(StateReader&)");
+    out.put(first_pending_);
+    out.put<std::uint64_t>(pending_.size());
+    for (const GenerationSummary& s : pending_) {  // field by field: no padding bytes written
+      for (const int v : {s.generation, s.agents, s.survivors}) out.put(v);
+      for (const std::int64_t v : {s.matings, s.reproductive_matings, s.task_events, s.steps_lived, s.agent_steps}) {
+        out.put(v);
+      }
+      out.put(s.reward_sum);
+      out.put(s.final_energy_sum);
+    }
+    if constexpr (CheckpointableObserver<Observer>) observer_.save_state(out);
+  }
+  void load_state(StateReader& in) {
+    in.get_into(first_pending_, "GenerationReport");
+    const std::size_t n = in.get_count(static_cast<std::size_t>(generations_) + 1, "GenerationReport");
+    pending_.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      GenerationSummary& s = pending_.emplace_back();
+      for (int* v : {&s.generation, &s.agents, &s.survivors}) in.get_into(*v, "GenerationReport");
+      for (std::int64_t* v : {&s.matings, &s.reproductive_matings, &s.task_events, &s.steps_lived, &s.agent_steps}) {
+        in.get_into(*v, "GenerationReport");
+      }
+      in.get_into(s.reward_sum, "GenerationReport");
+      in.get_into(s.final_energy_sum, "GenerationReport");
+    }
+    if constexpr (CheckpointableObserver<Observer>) observer_.load_state(in);
   }
 
   // The observer the records and summaries go to.

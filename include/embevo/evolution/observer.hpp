@@ -12,6 +12,7 @@
 // only at generation ends, never per step.
 #pragma once
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/evolution/genotype.hpp>
 
 #include <cstdint>
@@ -79,6 +80,13 @@ template <class O>
 concept EvolutionObserver = requires(O& observer, const AgentRecord& record, const GenerationSummary& summary) {
   observer.on_agent_record(record);
   observer.on_generation_complete(summary);
+};
+
+// An observer whose state a checkpoint saves and restores (GenerationReport::save_state, checkpoint/).
+template <class O>
+concept CheckpointableObserver = requires(const O& co, O& o, StateWriter& out, StateReader& in) {
+  co.save_state(out);
+  o.load_state(in);
 };
 
 // The default: observes nothing.

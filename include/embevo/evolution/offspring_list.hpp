@@ -14,12 +14,14 @@
 // generation's number of offspring, neither append() nor turn_over() allocates.
 #pragma once
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/evolution/genetic_operators.hpp>
 #include <embevo/evolution/genotype.hpp>
 #include <embevo/random/distributions.hpp>
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -50,6 +52,19 @@ class OffspringList {
 
   // Line 5: O <- [] (the storage is kept).
   void clear() noexcept { count_ = 0; }
+
+  // O's genotypes, for checkpoints (checkpoint/state_stream.hpp); load_state restores them, each of at most
+  // max_genes genes.
+  void save_state(StateWriter& out) const {
+    out.put<std::uint64_t>(count_);
+    for (std::size_t k = 0; k < count_; ++k) out.put_span(std::span<const double>(list_[k]));
+  }
+  void load_state(StateReader& in, std::size_t max_genes) {
+    const std::size_t count = in.get_count(std::size_t{1} << 24, "OffspringList");
+    while (list_.size() < count) list_.emplace_back();
+    for (std::size_t k = 0; k < count; ++k) in.get_vector(list_[k], max_genes, "OffspringList genotype");
+    count_ = count;
+  }
 
   // Lines 19-21: the new subpopulation. A partial Fisher-Yates shuffle draws min(N_va, |O|) distinct entries of O
   // (N_va = subpopulation.size()) into subpopulation[0 ..), in draw order; the remaining agents get random genotypes

@@ -10,6 +10,7 @@
 // (lines 19-21). The scheduler knows nothing of arenas, sensors or learners.
 #pragma once
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/evolution/genotype.hpp>
 
 #include <cmath>
@@ -126,6 +127,23 @@ concept EmbodiedWorld =
 // A world with the optional generation-boundary hook begin_generation(robot, generation).
 template <class W>
 concept GenerationHookWorld = requires(W& w, int robot, int generation) { w.begin_generation(robot, generation); };
+
+// A world whose state can be saved between two steps and restored, for checkpoints of a whole run
+// (EmbodiedEvolution::save_state / load_state, checkpoint/state_stream.hpp):
+//  - save_state(out) / load_state(in): the world's own mutable state (bodies, objects, random engines, clocks);
+//    load_state is given a world built with the same configuration and seed.
+//  - save_agent(a, out) / load_agent(a, g, id, in): agent a's mutable controller state. load_agent is given an
+//    agent made by make_agent(id) and its current genotype g, which stays valid as begin_lifetime's does (views
+//    of it are rebuilt there, not saved).
+template <class W>
+concept CheckpointableWorld =
+    EmbodiedWorld<W> && requires(W& w, const W& cw, typename W::Agent& a, const typename W::Agent& ca,
+                                 const Genotype& g, AgentId id, StateWriter& out, StateReader& in) {
+      cw.save_state(out);
+      w.load_state(in);
+      cw.save_agent(ca, out);
+      w.load_agent(a, g, id, in);
+    };
 
 namespace detail {
 

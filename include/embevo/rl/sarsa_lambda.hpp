@@ -27,6 +27,7 @@
 // (docs/sarsa_lambda.md shows its effect on Mountain Car).
 #pragma once
 
+#include <embevo/checkpoint/state_stream.hpp>
 #include <embevo/features/feature_state.hpp>
 #include <embevo/random/distributions.hpp>
 #include <embevo/rl/action_selection.hpp>
@@ -34,10 +35,13 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -294,8 +298,127 @@ class SarsaLambda {
   // those whose trace the next decay will set to 0 (underflow, or below the cutoff).
   [[nodiscard]] int active_trace_rows() const noexcept { return active_count_; }
 
+  // The learner's whole mutable state, for checkpoints (checkpoint/state_stream.hpp): Θ (its non-zero rows), the
+  // trace list with the fused pass's decayed-ahead values and dropped positions (or the dense e), the stored s,
+  // Φ(s) and a, the rates, divisor, cutoff, action mask, the policy and the phase. A learner built with the same
+  // num_features and TraceKind and given the saved state by load_state continues bit for bit.
+  void save_state(StateWriter& out) const {
+    static_assert(std::is_trivially_copyable_v<Policy>, "save_state writes the policy as its bytes");
+    out.put(num_features_);
+    out.put(kind_);
+    int rows = 0;
+    for (int i = 0; i < num_features_; ++i) rows += theta_row_is_zero(i) ? 0 : 1;
+    out.put(rows);
+    for (int i = 0; i < num_features_; ++i) {
+      if (theta_row_is_zero(i)) continue;  // Θ starts at 0 each lifetime: most rows are still 0
+      out.put(i);
+      out.put_raw(std::span<const double>(theta_.data() + static_cast<std::ptrdiff_t>(i) * NumActions, NumActions));
+    }
+    out.put(active_count_);
+    const auto listed = static_cast<std::size_t>(active_count_);
+    out.put_raw(std::span<const TraceEntry>(active_.data(), listed));
+    if (kind_ == TraceKind::replacing_with_clearing) {
+      out.put_raw(std::span<const int>(slot_.data(), listed));
+      out.put_raw(std::span<const double>(values_[0].data(), listed));
+      out.put_raw(std::span<const double>(values_[1].data(), listed));
+      out.put(dropped_count_);
+      out.put_raw(std::span<const int>(dropped_.data(), static_cast<std::size_t>(dropped_count_)));
+    } else {
+      for (std::size_t k = 0; k < listed; ++k) {
+        const int row = active_[k].row;
+        out.put_raw(std::span<const double>(trace_.data() + static_cast<std::ptrdiff_t>(row) * NumActions, NumActions));
+      }
+    }
+    out.put(current_);
+    out.put(decayed_ahead_);
+    out.put(cutoff_);
+    out.put(features_);
+    out.put(phi_);
+    out.put(action_);
+    out.put(rates_);
+    out.put(rates_set_);
+    out.put(divisor_);
+    out.put(allowed_);
+    out.put(policy_);
+    out.put(phase_);
+  }
+
+  // Restores what save_state wrote. Throws StateError, leaving the learner unusable until the next restart or
+  // load, if the state is of another num_features or TraceKind, or is short or inconsistent.
+  void load_state(StateReader& in) {
+    expect_saved(in.get<int>("SarsaLambda num_features"), num_features_, "SarsaLambda num_features");
+    expect_saved(in.get<TraceKind>("SarsaLambda trace kind"), kind_, "SarsaLambda trace kind");
+    theta_.setZero();
+    const int rows = in.get<int>("SarsaLambda theta");
+    if (rows < 0 || rows > num_features_) throw StateError("SarsaLambda theta: a row count out of range");
+    for (int k = 0; k < rows; ++k) {
+      const int i = in.get<int>("SarsaLambda theta");
+      if (i < 0 || i >= num_features_) throw StateError("SarsaLambda theta: a row out of range");
+      in.get_raw(std::span<double>(theta_.data() + static_cast<std::ptrdiff_t>(i) * NumActions, NumActions),
+                 "SarsaLambda theta");
+    }
+    if (kind_ != TraceKind::replacing_with_clearing) trace_.setZero();
+    std::fill(position_.begin(), position_.end(), -1);
+    const int listed = in.get<int>("SarsaLambda traces");
+    if (listed < 0 || listed > num_features_) throw StateError("SarsaLambda traces: a count out of range");
+    active_count_ = listed;
+    const auto n = static_cast<std::size_t>(listed);
+    in.get_raw(std::span<TraceEntry>(active_.data(), n), "SarsaLambda traces");
+    for (std::size_t k = 0; k < n; ++k) {
+      const TraceEntry& entry = active_[k];
+      if (!in_range(entry.row, entry.action) || position_[static_cast<std::size_t>(entry.row)] >= 0) {
+        throw StateError("SarsaLambda traces: a listed row out of range or listed twice");
+      }
+      position_[static_cast<std::size_t>(entry.row)] = static_cast<int>(k);
+    }
+    if (kind_ == TraceKind::replacing_with_clearing) {
+      in.get_raw(std::span<int>(slot_.data(), n), "SarsaLambda traces");
+      in.get_raw(std::span<double>(values_[0].data(), n), "SarsaLambda traces");
+      in.get_raw(std::span<double>(values_[1].data(), n), "SarsaLambda traces");
+      for (std::size_t k = 0; k < n; ++k) {
+        if (slot_[k] != active_[k].row * NumActions + active_[k].action) {
+          throw StateError("SarsaLambda traces: a slot that is not its row's");
+        }
+      }
+      dropped_count_ = in.get<int>("SarsaLambda traces");
+      if (dropped_count_ < 0 || dropped_count_ > listed) throw StateError("SarsaLambda traces: dropped out of range");
+      in.get_raw(std::span<int>(dropped_.data(), static_cast<std::size_t>(dropped_count_)), "SarsaLambda traces");
+    } else {
+      dropped_count_ = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const int row = active_[k].row;
+        in.get_raw(std::span<double>(trace_.data() + static_cast<std::ptrdiff_t>(row) * NumActions, NumActions),
+                   "SarsaLambda traces");
+      }
+    }
+    in.get_into(current_, "SarsaLambda");
+    in.get_into(decayed_ahead_, "SarsaLambda");
+    in.get_into(cutoff_, "SarsaLambda");
+    in.get_into(features_, "SarsaLambda");
+    in.get_into(phi_, "SarsaLambda");
+    in.get_into(action_, "SarsaLambda");
+    in.get_into(rates_, "SarsaLambda");
+    in.get_into(rates_set_, "SarsaLambda");
+    in.get_into(divisor_, "SarsaLambda");
+    in.get_into(allowed_, "SarsaLambda");
+    in.get_into(policy_, "SarsaLambda");
+    in.get_into(phase_, "SarsaLambda");
+    if ((current_ != 0 && current_ != 1) || (features_.count != 0 && !valid(features_))) {
+      throw StateError("SarsaLambda: a stored state out of range");
+    }
+  }
+
  private:
   enum class Phase { no_state, awaiting_begin, awaiting_end };
+
+  // Every entry of Θ's row i is +0.0, bit for bit (a -0.0 is saved, so the restored Θ has the same bits).
+  [[nodiscard]] bool theta_row_is_zero(int i) const noexcept {
+    const double* row = theta_.data() + static_cast<std::ptrdiff_t>(i) * NumActions;
+    for (int a = 0; a < NumActions; ++a) {
+      if (std::bit_cast<std::uint64_t>(row[a]) != 0) return false;
+    }
+    return true;
+  }
 
   static int checked_num_features(int n) {
     if (n <= 0) throw std::invalid_argument("SarsaLambda: num_features must be > 0");

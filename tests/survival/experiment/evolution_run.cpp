@@ -301,3 +301,72 @@ TEST_CASE("run_jobs: an invalid configuration's exception reaches the caller", "
   const auto jobs = make_jobs(c, {"embodied"});
   CHECK_THROWS_AS(run_jobs(jobs, 2, true, nullptr), std::invalid_argument);
 }
+
+namespace {
+
+// A run with deaths (a lifetime of 3 x 150 = 450 steps outlasts E_init = 400 only with captures), so that under
+// embodied selection the robots end their generations at different steps and every checkpoint falls inside
+// lifetimes of other robots, with traces, cooldowns and offspring lists in use.
+SurvivalConfig checkpointed_config(embevo::SelectionScheme selection) {
+  SurvivalConfig c = tiny_config(selection);
+  c.evolution.time_sharing_steps = 150;
+  c.evolution.generations = 6;
+  c.run.save_every = 2;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("run_evolution: a run resumed from its checkpoint at any generation ends as the uninterrupted run",
+          "[evolution_run][checkpoint]") {
+  for (const auto selection : {embevo::SelectionScheme::embodied, embevo::SelectionScheme::centralized}) {
+    const SurvivalConfig config = checkpointed_config(selection);
+    const RunResult whole = run_evolution(config, 1);
+    std::vector<std::pair<int, std::string>> saved;
+    RunCheckpoints every{1, [&](int generation, const std::string& state) { saved.emplace_back(generation, state); }, ""};
+    const RunResult checkpointed = run_evolution(config, 1, nullptr, {}, nullptr, &every);
+    CHECK(same(checkpointed, whole));  // checkpoints change nothing
+    CHECK(checkpointed.final_population == whole.final_population);
+    // One checkpoint after each generation but the last: 1 .. 5.
+    REQUIRE(saved.size() == 5);
+    for (std::size_t k = 0; k < saved.size(); ++k) CHECK(saved[k].first == static_cast<int>(k) + 1);
+    bool any_death = false;
+    for (const auto& row : whole.rows) any_death = any_death || row.alive_fraction < 1.0;
+    CHECK(any_death);
+    for (const auto& [generation, state] : saved) {
+      INFO("selection " << embevo::selection_scheme_name(selection) << ", resumed after generation " << generation);
+      std::vector<std::pair<int, std::string>> later;
+      RunCheckpoints resume{1, [&](int g, const std::string& s) { later.emplace_back(g, s); }, state};
+      const RunResult resumed = run_evolution(config, 1, nullptr, {}, nullptr, &resume);
+      CHECK(same(resumed, whole));
+      CHECK(resumed.final_population == whole.final_population);
+      // The resumed run keeps checkpointing from where it was, and its whole state at each later checkpoint is
+      // the uninterrupted run's, byte for byte but the first 8 (the wall time so far): nothing was lost or
+      // restored differently, even where the results would not show it for a while.
+      REQUIRE(later.size() == saved.size() - static_cast<std::size_t>(generation));
+      for (const auto& [g, s] : later) {
+        const std::string& uninterrupted = saved[static_cast<std::size_t>(g - 1)].second;
+        CHECK(s.size() == uninterrupted.size());
+        CHECK(s.compare(8, std::string::npos, uninterrupted, 8, std::string::npos) == 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("run_evolution: a checkpoint of another configuration or a damaged one is refused",
+          "[evolution_run][checkpoint]") {
+  const SurvivalConfig config = checkpointed_config(embevo::SelectionScheme::embodied);
+  std::string state;
+  RunCheckpoints save{3, [&](int, const std::string& s) { state = s; }, ""};
+  (void)run_evolution(config, 0, nullptr, {}, nullptr, &save);
+  REQUIRE(!state.empty());
+  SurvivalConfig more_agents = config;
+  more_agents.evolution.num_virtual_agents = 4;
+  RunCheckpoints resume{0, {}, state};
+  CHECK_THROWS_WITH(run_evolution(more_agents, 0, nullptr, {}, nullptr, &resume),
+                    Catch::Contains("EmbodiedEvolution agents: the saved state is of another configuration"));
+  RunCheckpoints cut{0, {}, state.substr(0, state.size() - 1)};
+  CHECK_THROWS_WITH(run_evolution(config, 0, nullptr, {}, nullptr, &cut), Catch::Contains("ends early"));
+  RunCheckpoints longer{0, {}, state + "x"};
+  CHECK_THROWS_WITH(run_evolution(config, 0, nullptr, {}, nullptr, &longer), Catch::Contains("left over"));
+}

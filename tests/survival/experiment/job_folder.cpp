@@ -92,6 +92,12 @@ TEST_CASE("job.json: written and read back; a damaged one is refused naming the 
           "shard": {"index": 2, "count": 5}, "record": false, "model": "0123456789abcdef"})"));
   (void)dir.file("job.json", text);
   CHECK(read_job_file(dir.path) == spec);
+  // --checkpoint-every: kept only when given (a job without checkpoints writes the job.json it always did).
+  JobSpec checkpointed = spec;
+  checkpointed.checkpoint_every = 10;
+  CHECK(nlohmann::json::parse(job_json(checkpointed)).at("checkpoint_every") == 10);
+  (void)dir.file("job.json", job_json(checkpointed));
+  CHECK(read_job_file(dir.path) == checkpointed);
   const auto refused = [&](const std::string& content) {
     (void)dir.file("job.json", content);
     return message_of([&] { (void)read_job_file(dir.path); });
@@ -110,7 +116,11 @@ TEST_CASE("job.json: written and read back; a damaged one is refused naming the 
              Catch::Contains("shard.index <= shard.count"));
   CHECK_THAT(refused(R"({"program": "survival", "format": 1, "selections": ["embodied"], "threads": 1,
                          "shard": {"index": 1, "count": 1}, "record": false})"),
-             Catch::Contains("record and model"));
+             Catch::Contains("record, model and an integer checkpoint_every"));
+  CHECK_THAT(refused(R"({"program": "survival", "format": 1, "selections": ["embodied"], "threads": 1,
+                         "shard": {"index": 1, "count": 1}, "record": false, "model": "0123456789abcdef",
+                         "checkpoint_every": -2})"),
+             Catch::Contains("checkpoint_every >= 0"));
   CHECK_THAT(refused(R"({"program": "survival", "format": 1, "selections": ["embodied"], "threads": 1,
                          "shard": {"index": 1, "count": 1}, "record": false, "model": "0123456789ABCDEF"})"),
              Catch::Contains("a model fingerprint of 16 hex digits"));
