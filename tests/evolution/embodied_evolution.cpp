@@ -994,3 +994,180 @@ TEST_CASE("an observer without a placeholder ReprodCond(): the default Eq. 11, t
   CHECK(std::equal(evo.final_population().begin(), evo.final_population().end(),
                    explicit_evo.final_population().begin(), explicit_evo.final_population().end()));
 }
+
+namespace {
+
+// A world with state of its own, for the checkpoint test: each robot's engine decides captures (an energy gain
+// that grows with the agent's first gene) and matings with the next robot; each agent counts its steps and keeps
+// a running sum of what it was paid, which feeds its energy change: a state lost or restored wrongly changes the
+// energies, and so the deaths, the matings and the offspring.
+struct StatefulAgent {
+  long steps = 0;
+  double earned = 0.0;
+  double gene = 0.0;  // a value from the genotype, set by begin_lifetime (not saved: load_agent sets it again)
+};
+
+class StatefulWorld {
+ public:
+  using Agent = StatefulAgent;
+  using Slot = embevo::RobotSlot<Agent>;
+  explicit StatefulWorld(int robots, std::uint64_t seed) : engines_(static_cast<std::size_t>(robots)) {
+    for (std::size_t r = 0; r < engines_.size(); ++r) engines_[r] = embevo::Rng(seed + r);
+  }
+  [[nodiscard]] int num_robots() const { return static_cast<int>(engines_.size()); }
+  Agent make_agent(embevo::AgentId) const { return {}; }
+  void begin_lifetime(Agent& a, const Genotype& g, embevo::AgentId) const { a = Agent{0, 0.0, g[0]}; }
+  void step(std::span<Slot> slots) {
+    ++clock_;
+    for (std::size_t r = 0; r < slots.size(); ++r) {
+      Slot& slot = slots[r];
+      if (slot.agent == nullptr) continue;
+      Agent& a = *slot.agent;
+      ++a.steps;
+      const bool capture = embevo::bernoulli(engines_[r], 0.05 + 0.1 * a.gene);
+      const double gain = capture ? 30.0 : 0.0;
+      a.earned += gain;
+      slot.outcome.energy_delta = -5.0 + gain + 1e-3 * a.earned / static_cast<double>(a.steps);
+      slot.outcome.task_events = capture ? 1 : 0;
+      const std::size_t next = (r + 1) % slots.size();
+      if (next != r && slots[next].agent != nullptr && embevo::bernoulli(engines_[r], 0.08)) {
+        slot.outcome.mating_partner = static_cast<int>(next);
+      }
+    }
+  }
+  void save_state(embevo::StateWriter& out) const {
+    for (const auto& e : engines_) out.put(e);
+    out.put(clock_);
+  }
+  void load_state(embevo::StateReader& in) {
+    for (auto& e : engines_) in.get_into(e, "StatefulWorld");
+    in.get_into(clock_, "StatefulWorld");
+  }
+  void save_agent(const Agent& a, embevo::StateWriter& out) const {
+    out.put(a.steps);
+    out.put(a.earned);
+  }
+  void load_agent(Agent& a, const Genotype& g, embevo::AgentId id, embevo::StateReader& in) const {
+    begin_lifetime(a, g, id);
+    in.get_into(a.steps, "StatefulAgent");
+    in.get_into(a.earned, "StatefulAgent");
+  }
+
+ private:
+  std::vector<embevo::Rng> engines_;
+  long clock_ = 0;
+};
+
+// An observer with state (every record and summary so far), so it must be checkpointable.
+struct CheckpointedObserver {
+  std::vector<StoredRecord> records;
+  std::vector<std::int64_t> summaries;  // generation, agent_steps, generation, agent_steps, ...
+  void on_agent_record(const AgentRecord& r) {
+    records.push_back({r.robot, r.index, r.generation, r.matings, r.reproductive_matings, r.task_events,
+                       r.steps_lived, r.survived, r.final_energy, r.reward_sum, r.genotype});
+  }
+  void on_generation_complete(const GenerationSummary& s) {
+    summaries.push_back(s.generation);
+    summaries.push_back(s.agent_steps);
+  }
+  void save_state(embevo::StateWriter& out) const {
+    out.put<std::uint64_t>(records.size());
+    for (const auto& r : records) {
+      for (const int v : {r.robot, r.index, r.generation, r.matings, r.reproductive_matings, r.task_events,
+                          r.steps_lived}) {
+        out.put(v);
+      }
+      out.put(r.survived);
+      out.put(r.final_energy);
+      out.put(r.reward_sum);
+      out.put_span(std::span<const double>(r.genotype));
+    }
+    out.put_span(std::span<const std::int64_t>(summaries));
+  }
+  void load_state(embevo::StateReader& in) {
+    records.resize(in.get_count(1 << 20, "records"));
+    for (auto& r : records) {
+      for (int* v : {&r.robot, &r.index, &r.generation, &r.matings, &r.reproductive_matings, &r.task_events,
+                     &r.steps_lived}) {
+        in.get_into(*v, "records");
+      }
+      in.get_into(r.survived, "records");
+      in.get_into(r.final_energy, "records");
+      in.get_into(r.reward_sum, "records");
+      in.get_vector(r.genotype, 64, "records");
+    }
+    in.get_vector(summaries, 1 << 20, "summaries");
+  }
+};
+
+static_assert(embevo::CheckpointableWorld<StatefulWorld>);
+static_assert(!embevo::CheckpointableWorld<mock::World>);
+static_assert(embevo::CheckpointableObserver<CheckpointedObserver>);
+
+}  // namespace
+
+TEST_CASE("save_state / load_state: a scheduler restored at any step continues bit for bit (both schemes)") {
+  for (const SelectionScheme scheme : {SelectionScheme::embodied, SelectionScheme::centralized}) {
+    EmbodiedEvolutionConfig config = small_config();
+    config.selection = scheme;
+    config.time_sharing_steps = 150;  // a lifetime of 2 x 150 steps at -5 per step outlasts E_init = 400 only
+                                      // with captures: some agents die
+    config.generations = 6;
+    using Evolution = EmbodiedEvolution<StatefulWorld, embevo::EnergyProportionalReproduction, CheckpointedObserver>;
+    StatefulWorld whole_world(3, 11);
+    Evolution whole(whole_world, small_layout(), config, 5, CheckpointedObserver{});
+    const auto expected = whole.run();
+    bool any_death = false;
+    for (const auto& r : whole.observer().records) any_death = any_death || !r.survived;
+    CHECK(any_death);
+    int reproductive = 0;
+    for (const auto& r : whole.observer().records) reproductive += r.reproductive_matings;
+    CHECK(reproductive > 0);
+    for (const int split : {1, 37, 300, 301, 2000, 4111}) {
+      CAPTURE(static_cast<int>(scheme), split);
+      StatefulWorld first_world(3, 11);
+      Evolution first(first_world, small_layout(), config, 5, CheckpointedObserver{});
+      for (int s = 0; s < split && !first.finished(); ++s) first.run_step();
+      embevo::StateWriter out;
+      first.save_state(out);
+      // Another process: built alike (same configuration and seeds), then given the state.
+      StatefulWorld second_world(3, 11);
+      Evolution second(second_world, small_layout(), config, 5, CheckpointedObserver{});
+      embevo::StateReader in(out.bytes());
+      second.load_state(in);
+      in.expect_end("scheduler");
+      CHECK(second.world_steps() == first.world_steps());
+      const auto resumed = second.run();
+      CHECK(resumed.final_population == expected.final_population);
+      CHECK(resumed.agent_steps == expected.agent_steps);
+      CHECK(resumed.world_steps == expected.world_steps);
+      CHECK(second.observer().records == whole.observer().records);
+      CHECK(second.observer().summaries == whole.observer().summaries);
+      embevo::StateWriter end_second;
+      embevo::StateWriter end_whole;
+      second.save_state(end_second);
+      whole.save_state(end_whole);
+      CHECK(end_second.bytes() == end_whole.bytes());
+    }
+  }
+}
+
+TEST_CASE("load_state refuses a state of another number of robots or agents") {
+  EmbodiedEvolutionConfig config = small_config();
+  using Evolution = EmbodiedEvolution<StatefulWorld>;
+  StatefulWorld w3(3, 1);
+  Evolution three(w3, small_layout(), config, 5);
+  three.run_step();
+  embevo::StateWriter out;
+  three.save_state(out);
+  StatefulWorld w2(2, 1);
+  Evolution two(w2, small_layout(), config, 5);
+  embevo::StateReader in(out.bytes());
+  CHECK_THROWS_WITH(two.load_state(in), "EmbodiedEvolution robots: the saved state is of another configuration");
+  EmbodiedEvolutionConfig more = config;
+  more.num_virtual_agents = 4;
+  StatefulWorld w3b(3, 1);
+  Evolution four(w3b, small_layout(), more, 5);
+  embevo::StateReader in2(out.bytes());
+  CHECK_THROWS_WITH(four.load_state(in2), "EmbodiedEvolution agents: the saved state is of another configuration");
+}
