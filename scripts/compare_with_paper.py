@@ -32,6 +32,35 @@ def first_generation_at_least(series, threshold):
     return None
 
 
+def all_agent_tau_medians(out, selection):
+    """{generation: median of τ over every agent of every run} from the saved populations (populations/), the
+    statistic of the paper's Figure 8; {} when none are saved."""
+    folder = os.path.join(out, "populations")
+    if not os.path.isdir(folder):
+        return {}
+    taus = defaultdict(list)
+    for name in sorted(os.listdir(folder)):
+        if not (name.startswith(selection + "_run") and name.endswith(".json") and "_gen" in name):
+            continue
+        with open(os.path.join(folder, name)) as f:
+            population = json.load(f)
+        offset = next(seg["offset"] for seg in population["segments"] if seg["name"] == "tau")
+        taus[int(population["generation"])].extend(a["genotype"][offset] for a in population["agents"])
+    runs = defaultdict(int)
+    for name in os.listdir(folder):
+        if name.startswith(selection + "_run") and "_gen" in name:
+            runs[int(name.split("_gen")[1].split(".")[0])] += 1
+    most = max(runs.values()) if runs else 0
+    medians = {}
+    for g, values in taus.items():
+        if runs[g] < most:
+            continue  # a generation saved by only some runs is not a median over all of them
+        values.sort()
+        n = len(values)
+        medians[g] = values[n // 2] if n % 2 else 0.5 * (values[n // 2 - 1] + values[n // 2])
+    return medians
+
+
 def mean_std(values):
     m = sum(values) / len(values)
     return m, math.sqrt(sum((x - m) ** 2 for x in values) / len(values))
@@ -162,9 +191,22 @@ def main():
     lines.append("")
     lines.append("| quantity | paper | ours |")
     lines.append("|---|---|---|")
-    lines.append("| τ | drops to ≈ 0; median exactly 0 after generation 194 | mean %.3f at generation %d; median of the run medians %s |"
+    lines.append("| τ | drops to ≈ 0; median exactly 0 after generation 194 | mean %.3f at generation %d; mean over runs of the run medians %s |"
                  % (taum[last], last, "0 after generation %d" % zero_after if zero_after and zero_after < last else
                     "%.4f at generation %d" % (med[last], last)))
+    pooled = all_agent_tau_medians(out, s)
+    if pooled:
+        saved = sorted(pooled)
+        stays_zero = None
+        for g in reversed(saved):
+            if pooled[g] > 0:
+                break
+            stays_zero = g
+        after200 = [pooled[g] for g in saved if g > 200]
+        lines.append("| τ, median over all agents of all runs (the paper's Figure 8), at the %d saved generations | median exactly 0 after generation 194 | %s; largest after generation 200: %s |"
+                     % (len(saved), "exactly 0 from saved generation %d on" % stays_zero if stays_zero else
+                        "%.4f at generation %d" % (pooled[saved[-1]], saved[-1]),
+                        "%.4f" % max(after200) if after200 else "none saved"))
     gens = set(range(min(150, max(1, last // 2)), last + 1))
     for key, paper in (("alpha", "0.24 ± 0.09"), ("gamma", "0.94 ± 0.08")):
         m, sd = pooled_std(rows, s, key, gens)

@@ -9,8 +9,10 @@ threads=${1:-$(nproc 2>/dev/null || echo 2)}
 "$root/scripts/install-deps.sh" --figures
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$root/build" -j "$threads" --target survival transfer analyze
+# --save-every 10: the populations every 10 generations (136 MB), for Figure 8's median of τ over all agents
+# (compare_with_paper.py); the rows do not depend on it.
 "$root/build/examples/survival" --selection both --runs 20 --generations 400 --threads "$threads" --seed 1 \
-  --out "$root/out/paper" --force
+  --save-every 10 --out "$root/out/paper" --force
 "$root/build/examples/transfer" --runs 20 --trials 100 --phase1 100 --phase2 100 --threads "$threads" --seed 1 \
   --out "$root/out/paper-transfer" --force
 cp "$root/out/paper-transfer/transfer.csv" "$root/out/paper/transfer.csv"

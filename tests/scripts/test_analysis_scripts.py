@@ -2,6 +2,7 @@
 """Tests of the analysis scripts (scripts/screen_table.py, compare_with_paper.py, curves_table.py) on hand-made inputs
 with hand-computed answers. Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3."""
 import csv
+import json
 import importlib.util
 import io
 import math
@@ -63,6 +64,27 @@ with tempfile.TemporaryDirectory() as d:
     with redirect_stdout(out):
         screen.main(["--generations", "12", "--markdown", "x=" + d])
     check("| x | embodied | 2 | 4 |" in out.getvalue(), "the table's row: " + out.getvalue())
+
+# Figure 8's τ median over all agents of all runs, from saved populations: generation 10 saved by both runs
+# (τ 0, 0.2, 0.1 and 0.4, 0.3, 0: sorted 0, 0, 0.1, 0.2, 0.3, 0.4, median (0.1 + 0.2) / 2 = 0.15), generation 20
+# by one run only (left out: not a median over all runs); another scheme's file is not read.
+def population(path, selection, run, generation, taus):
+    with open(path, "w") as f:
+        json.dump({"run": run, "selection": selection, "generation": generation,
+                   "segments": [{"name": "alpha", "offset": 0, "size": 1}, {"name": "tau", "offset": 1, "size": 1}],
+                   "agents": [{"genotype": [0.2, t]} for t in taus]}, f)
+
+
+with tempfile.TemporaryDirectory() as d:
+    os.makedirs(os.path.join(d, "populations"))
+    population(os.path.join(d, "populations", "embodied_run000_gen0010.json"), "embodied", 0, 10, [0.0, 0.2, 0.1])
+    population(os.path.join(d, "populations", "embodied_run001_gen0010.json"), "embodied", 1, 10, [0.4, 0.3, 0.0])
+    population(os.path.join(d, "populations", "embodied_run000_gen0020.json"), "embodied", 0, 20, [0.0, 0.0, 0.0])
+    population(os.path.join(d, "populations", "centralized_run000_gen0010.json"), "centralized", 0, 10, [9.0])
+    medians = compare.all_agent_tau_medians(d, "embodied")
+    check(set(medians) == {10} and close(medians[10], 0.15), "all-agent tau medians: %r" % medians)
+    check(compare.all_agent_tau_medians(d, "centralized") == {10: 9.0}, "another scheme's populations")
+    check(compare.all_agent_tau_medians(os.path.join(d, "none"), "embodied") == {}, "no populations folder")
 
 # Pearson: r of a perfect line is 1; the p-value of r = -0.68 over 20 points is 0.00097 (the paper: 0.0009).
 check(close(compare.pearson([1, 2, 3], [2, 4, 6]), 1.0), "pearson of a line")
