@@ -125,7 +125,10 @@ struct RunResult {
   std::vector<SavedPopulation> populations;
   std::vector<embevo::Genotype> final_population;  // the evolved N_sub x N_va genotypes, robot-major
   std::int64_t agent_steps = 0;
+  std::int64_t resumed_agent_steps = 0;  // of agent_steps, those done before the checkpoint the run resumed from
   double wall_seconds = 0.0;
+  // The agent-steps this process computed (the rates of the progress line and summary.json count only those).
+  [[nodiscard]] std::int64_t computed_agent_steps() const noexcept { return agent_steps - resumed_agent_steps; }
 };
 
 // Live figures of a run in progress, read by the progress line of another thread.
@@ -314,6 +317,7 @@ inline RunResult run_evolution_from_seed(const SurvivalConfig& config, int run, 
     in.get_into(earlier_seconds, "run state");
     evolution.load_state(in);
     in.expect_end("run state");
+    result.resumed_agent_steps = evolution.agent_steps();
   }
   if (replay == nullptr && checkpoints != nullptr && checkpoints->every > 0) {
     const int every = checkpoints->every;

@@ -152,7 +152,7 @@ class RankWorkers {
       try {
         const RunJob& job = runs_.at(static_cast<std::size_t>(index));
         const RunResult r = run_evolution(job.config, job.run, nullptr, {}, nullptr, &checkpoints);
-        finished = {index, r.agent_steps, run_output_files(r, paper_genotype_layout(job.config.genotype))};
+        finished = {index, r.computed_agent_steps(), run_output_files(r, paper_genotype_layout(job.config.genotype))};
       } catch (...) {
         failure = std::current_exception();
       }

@@ -104,7 +104,7 @@ inline std::int64_t run_pending(const std::filesystem::path& out, const std::vec
       [&](const RunJob& job, const RunResult& r) {
         write_output_files(out / job.folder, run_output_files(r, paper_genotype_layout(job.config.genotype)));
         if (checkpoints_for) remove_checkpoint(out, job);
-        steps += r.agent_steps;
+        steps += r.computed_agent_steps();
       },
       /*keep_results=*/false, checkpoints_for);
   return steps;

@@ -51,7 +51,8 @@ inline bool is_known_output(const std::filesystem::directory_entry& entry, int d
     if (folder) {
       std::error_code e;
       const bool sweep_point = std::filesystem::is_regular_file(entry.path() / "job.json", e);  // a sweep's point
-      return name == "populations" || name == "runs" || name == "analysis" || name == "figures" || sweep_point;
+      return name == "populations" || name == "runs" || name == "analysis" || name == "figures" ||
+             name == "checkpoints" || sweep_point;
     }
     return std::find(files.begin(), files.end(), name) != files.end() || ends_with(name, ".replay") ||
            ends_with(name, ".replay.gz");  // a --record file written into the folder
@@ -59,6 +60,7 @@ inline bool is_known_output(const std::filesystem::directory_entry& entry, int d
   if (folder) return false;
   if (parent == "populations") return ends_with(name, ".json");
   if (parent == "runs") return ends_with(name, ".json") || ends_with(name, ".csv");
+  if (parent == "checkpoints") return ends_with(name, ".ckpt");  // a killed job's (--checkpoint-every)
   if (parent == "analysis") return ends_with(name, ".csv");
   return ends_with(name, ".png") || ends_with(name, ".pdf") || ends_with(name, ".svg");  // figures
 }
@@ -71,7 +73,7 @@ inline std::string first_foreign_entry(const std::filesystem::path& folder) {
     std::error_code e;
     const std::string name = entry.path().filename().string();
     if (entry.is_directory(e) && std::filesystem::is_regular_file(entry.path() / "job.json", e) &&
-        name != "runs" && name != "populations" && name != "analysis" && name != "figures") {
+        name != "runs" && name != "populations" && name != "analysis" && name != "figures" && name != "checkpoints") {
       const std::string inner = first_foreign_entry(entry.path());  // a sweep's point: a job's folder itself
       if (!inner.empty()) return name + "/" + inner;
       continue;

@@ -340,6 +340,9 @@ TEST_CASE("run_evolution: a run resumed from its checkpoint at any generation en
       const RunResult resumed = run_evolution(config, 1, nullptr, {}, nullptr, &resume);
       CHECK(same(resumed, whole));
       CHECK(resumed.final_population == whole.final_population);
+      // The checkpoint was taken as the generation completed: its agent-steps are that generation's row's.
+      CHECK(resumed.resumed_agent_steps == whole.rows[static_cast<std::size_t>(generation - 1)].agent_steps);
+      CHECK(resumed.computed_agent_steps() == whole.agent_steps - resumed.resumed_agent_steps);
       // The resumed run keeps checkpointing from where it was, and its whole state at each later checkpoint is
       // the uninterrupted run's, byte for byte but the first 8 (the wall time so far): nothing was lost or
       // restored differently, even where the results would not show it for a while.

@@ -55,6 +55,8 @@ TEST_CASE("OutputFolder: a folder that holds files is refused, naming what it ho
     std::filesystem::create_directory(dir.path / "runs");
     (void)dir.file("runs/embodied_run000.csv", "run\n");
     (void)dir.file("runs/embodied_run000.json", "{}");
+    std::filesystem::create_directory(dir.path / "checkpoints");  // a job killed with --checkpoint-every
+    (void)dir.file("checkpoints/embodied_run001.ckpt", "embevo-checkpoint\n");
     (void)dir.file("summary.json.tmp.99999999.0", "");
     {
       const OutputFolder out = OutputFolder::open(dir.path, ExistingOutput::replace);
@@ -73,6 +75,10 @@ TEST_CASE("OutputFolder: a folder that holds files is refused, naming what it ho
     std::filesystem::create_directory(dir.path / "runs");
     (void)dir.file("runs/notes.md", "mine");
     CHECK_THAT(error_of(dir.path, ExistingOutput::replace), Catch::Contains("\"runs/notes.md\""));
+    std::filesystem::remove(dir.path / "runs/notes.md");
+    std::filesystem::create_directory(dir.path / "checkpoints");
+    (void)dir.file("checkpoints/state.bin", "mine");
+    CHECK_THAT(error_of(dir.path, ExistingOutput::replace), Catch::Contains("\"checkpoints/state.bin\""));
     CHECK(std::filesystem::exists(dir.path / "config.json"));
   }
 }
