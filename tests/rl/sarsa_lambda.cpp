@@ -32,6 +32,22 @@ using embevo::TraceKind;
 
 namespace {
 
+// A random state of a tile-coder-like layout: 3 tilings of 4 tiles (features 0-11, one per tiling), or with
+// probability 0.2 one of 3 special states (features 12-14, one feature alone).
+embevo::ActiveFeatures<3> random_tile_state(Rng& rng) {
+  embevo::ActiveFeatures<3> f;
+  if (embevo::bernoulli(rng, 0.2)) {
+    f.index[0] = 12 + static_cast<int>(embevo::uniform_below(rng, 3));
+    f.count = 1;
+  } else {
+    for (std::size_t k = 0; k < 3; ++k) {
+      f.index[k] = 4 * static_cast<int>(k) + static_cast<int>(embevo::uniform_below(rng, 4));
+    }
+    f.count = 3;
+  }
+  return f;
+}
+
 template <std::size_t T>
 embevo::ActiveFeatures<T> features(std::initializer_list<int> indices) {
   embevo::ActiveFeatures<T> f;
@@ -486,18 +502,7 @@ TEST_CASE("sparse traces equal a dense implementation of Algorithm 3 (random seq
   const std::array<TraceKind, 3> kinds{TraceKind::replacing_with_clearing, TraceKind::replacing,
                                        TraceKind::accumulating};
 
-  auto random_state = [](Rng& rng) {
-    F f;
-    if (embevo::bernoulli(rng, 0.2)) {
-      f.index[0] = 12 + static_cast<int>(embevo::uniform_below(rng, 3));
-      f.count = 1;
-    } else {
-      for (std::size_t k = 0; k < kTilings; ++k)
-        f.index[k] = 4 * static_cast<int>(k) + static_cast<int>(embevo::uniform_below(rng, 4));
-      f.count = 3;
-    }
-    return f;
-  };
+  const auto random_state = [](Rng& rng) { return random_tile_state(rng); };
 
   auto run = [&](auto policy, TraceKind kind, const LearningRates& rates, std::uint64_t seed, double cutoff = 0.0) {
     using Policy = decltype(policy);
@@ -903,18 +908,7 @@ TEST_CASE("save_state / load_state: a restored learner continues bit for bit (al
   constexpr int kSplit = 400;
   using F = embevo::ActiveFeatures<kTilings>;
   using Learner = SarsaLambda<kActions, kTilings>;
-  auto random_state = [](Rng& rng) {
-    F f;
-    if (embevo::bernoulli(rng, 0.2)) {
-      f.index[0] = 12 + static_cast<int>(embevo::uniform_below(rng, 3));
-      f.count = 1;
-    } else {
-      for (std::size_t k = 0; k < kTilings; ++k)
-        f.index[k] = 4 * static_cast<int>(k) + static_cast<int>(embevo::uniform_below(rng, 4));
-      f.count = 3;
-    }
-    return f;
-  };
+  const auto random_state = [](Rng& rng) { return random_tile_state(rng); };
   auto make = [&](TraceKind kind, double cutoff) {
     Learner l(kFeatures, kind, embevo::BoltzmannPolicy(0.3));
     l.set_rates({0.3, 0.9, 0.8});

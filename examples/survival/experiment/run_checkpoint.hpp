@@ -59,8 +59,8 @@ struct CheckpointIdentity {
 }
 
 [[nodiscard]] inline CheckpointIdentity checkpoint_identity(const RunJob& job, const std::string& model) {
-  return {model, checkpoint_config_hash(job), std::string(embevo::selection_scheme_name(job.config.evolution.selection)),
-          job.run};
+  const std::string selection(embevo::selection_scheme_name(job.config.evolution.selection));
+  return {model, checkpoint_config_hash(job), selection, job.run};
 }
 
 // OUT/FOLDER/checkpoints/SEL_runRRR.ckpt of a job's run.
@@ -80,7 +80,8 @@ inline std::string checksum_hex(std::string_view bytes) {
 }  // namespace detail
 
 // The file's bytes for `state`, saved after `generation`.
-[[nodiscard]] inline std::string checkpoint_bytes(const CheckpointIdentity& id, int generation, std::string_view state) {
+[[nodiscard]] inline std::string checkpoint_bytes(const CheckpointIdentity& id, int generation,
+                                                 std::string_view state) {
   nlohmann::ordered_json header;
   header["format"] = kCheckpointFormat;
   header["model"] = id.model;
