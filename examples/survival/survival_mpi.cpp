@@ -136,9 +136,7 @@ int run_rank0(int argc, char** argv, int size) {
         return survival::run_checkpoints(job.out.path(), run_of(index), job.checkpoints).resume;
       };
       store.save = [&](const survival::mpi::SavedCheckpoint& c) {
-        const survival::RunJob& r = run_of(c.index);
-        survival::write_checkpoint(survival::checkpoint_file(job.out.path() / r.folder, r),
-                                   survival::checkpoint_identity(r, job.checkpoints.model), c.generation, c.state);
+        survival::save_run_checkpoint(job.out.path(), run_of(c.index), job.checkpoints, c.generation, c.state);
       };
     }
     const auto done = survival::finish_job(job, [&](const survival::JobRun& j) {
@@ -181,7 +179,8 @@ int run_other_rank(int rank) {
       }
     }
     const std::vector<survival::RunJob> all = run_list(a.parts);
-    const int every = a.parts.empty() ? 0 : survival::parse_job_json(a.parts.front().job_text, "job.json").checkpoint_every;
+    const int every =
+        a.parts.empty() ? 0 : survival::parse_job_json(a.parts.front().job_text, "job.json").checkpoint_every;
     survival::mpi::serve(all, all.empty() ? 1 : all.front().config.run.threads, every);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "survival_mpi: error: rank %d: %s\n", rank, survival::printable(e.what(), 2000, false).c_str());

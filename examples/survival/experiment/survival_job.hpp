@@ -72,15 +72,22 @@ struct JobCheckpoints {
   std::string model;  // model_fingerprint(), computed once
 };
 
+// Writes the state of a run of the job in `out`, saved after `generation`, as its checkpoint.
+inline void save_run_checkpoint(const std::filesystem::path& out, const RunJob& job, const JobCheckpoints& c,
+                                int generation, const std::string& state) {
+  write_checkpoint(checkpoint_file(out / job.folder, job), checkpoint_identity(job, c.model), generation, state);
+}
+
 // What a run of the job in `out` checkpoints and resumes from.
 inline RunCheckpoints run_checkpoints(const std::filesystem::path& out, const RunJob& job, const JobCheckpoints& c) {
   RunCheckpoints run;
   const auto file = checkpoint_file(out / job.folder, job);
-  const CheckpointIdentity id = checkpoint_identity(job, c.model);
   std::error_code error;
-  if (std::filesystem::exists(file, error)) run.resume = read_checkpoint(file, id).state;
+  if (std::filesystem::exists(file, error)) run.resume = read_checkpoint(file, checkpoint_identity(job, c.model)).state;
   run.every = c.every;
-  run.save = [file, id](int generation, const std::string& state) { write_checkpoint(file, id, generation, state); };
+  run.save = [out, job, c](int generation, const std::string& state) {
+    save_run_checkpoint(out, job, c, generation, state);
+  };
   return run;
 }
 
