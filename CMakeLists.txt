@@ -10,6 +10,7 @@ option(EMBEVO_BUILD_EXAMPLES "Build the example programs (the survival task)" ${
 option(EMBEVO_BUILD_BENCHMARKS "Build the benchmarks (needs Google Benchmark)" OFF)
 option(EMBEVO_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(EMBEVO_SANITIZE "Build the project's own targets with AddressSanitizer and UBSan" OFF)
+option(EMBEVO_PORTABLE_MATH "Components and the survival task on embevo::math (the same bits on every platform)" OFF)
 # Checks of how the code builds, not of what it does: every public header compiled alone, and the packaging
 # consumers (install + find_package, add_subdirectory, FetchContent). The sanitizer stage of CI turns them off:
 # the Release stage has run them, and under the sanitizers they would find nothing more.
@@ -31,6 +32,17 @@ target_compile_features(embevo INTERFACE cxx_std_20)
 # (docs/math.md). On targets without FMA (x86-64's baseline) it changes nothing.
 target_compile_options(embevo INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-ffp-contract=off>)
 target_link_libraries(embevo INTERFACE Eigen3::Eigen)
+# A portable build (docs/math.md), for every user of the target so that all translation units agree: a seed then
+# gives the same outputs on any IEEE-754 platform, compiler and CPU, not only with this C library and CPU.
+# - DefaultMath = PortableMath (embevo/math/backend.hpp);
+# - Eigen without its SIMD code, whose sums are ordered by the vector width (SSE2 pairs, AVX quadruples) and fused
+#   by FMA intrinsics where the target has FMA (a precaution: the survival task's outputs do not change with it);
+# - GCC without its vectorizer: GCC 12 fuses a rotation's c*x - s*y, s*x + c*y into vfmaddsub where the target has
+#   FMA (-march=haswell), -ffp-contract=off notwithstanding.
+if(EMBEVO_PORTABLE_MATH)
+  target_compile_definitions(embevo INTERFACE EMBEVO_PORTABLE_MATH EIGEN_DONT_VECTORIZE)
+  target_compile_options(embevo INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-tree-vectorize>)
+endif()
 
 if(EMBEVO_BUILD_TESTS OR EMBEVO_BUILD_EXAMPLES OR EMBEVO_BUILD_BENCHMARKS)
   include(cmake/embevo_settings.cmake)

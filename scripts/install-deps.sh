@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages, whatever the build needs and is missing. Usage: install-deps.sh [--figures]
-# [--viewer] [--fuzz] [--profile]. The base set includes Debian's python3 (the analysis scripts' tests) and Open
-# MPI (survival_mpi and its ctest).
+# [--viewer] [--fuzz] [--portable] [--profile]. The base set includes Debian's python3 (the analysis scripts'
+# tests) and Open MPI (survival_mpi and its ctest).
 # --figures adds matplotlib for the figure script; --viewer adds what the browser tests of the replay viewer need
 # (tests/viewer): Debian's chromium, Node.js and npm when `node` or `npm` is missing, then the npm packages of
 # tests/viewer/package-lock.json (puppeteer-core, which downloads no browser) with `npm ci`, skipped when
 # node_modules already holds that lock file's packages; --fuzz adds clang-14 and its libFuzzer runtime for
-# tests/fuzz/run.sh; --profile adds valgrind (callgrind's instruction counts) for scripts/scaling.sh. Uses sudo
-# when not root; does nothing when all is there.
+# tests/fuzz/run.sh; --portable adds clang-14 for tests/portable/run.sh; --profile adds valgrind (callgrind's
+# instruction counts) for scripts/scaling.sh. Uses sudo when not root; does nothing when all is there.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 packages=(cmake make g++ libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev python3 openmpi-bin libopenmpi-dev)
@@ -17,8 +17,10 @@ for option in "$@"; do
     --figures) packages+=(python3 python3-matplotlib python3-numpy) ;;
     --viewer) viewer=1 ;;
     --fuzz) packages+=(clang-14 libclang-rt-14-dev) ;;
+    --portable) packages+=(clang-14) ;;
     --profile) packages+=(valgrind) ;;
-    *) echo "install-deps.sh: unknown option \"$option\" (expected --figures, --viewer, --fuzz or --profile)" >&2
+    *) echo "install-deps.sh: unknown option \"$option\"" \
+         "(expected --figures, --viewer, --fuzz, --portable or --profile)" >&2
        exit 2 ;;
   esac
 done

@@ -7,7 +7,7 @@ add_library(embevo_catch_main STATIC main.cpp)
 target_link_libraries(embevo_catch_main PUBLIC Catch2::Catch2 embevo::embevo embevo_settings)
 # main.cpp holds only Catch2's own implementation, in which GCC 12 with -O2 and the sanitizers reports a false
 # -Wmaybe-uninitialized inside <regex>; that one warning stays a warning there (the tests themselves keep -Werror).
-target_compile_options(embevo_catch_main PRIVATE -Wno-error=maybe-uninitialized)
+target_compile_options(embevo_catch_main PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized>)
 target_include_directories(embevo_catch_main PUBLIC ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(embevo_catch_main PUBLIC EMBEVO_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 find_package(Threads REQUIRED)

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Tests of the analysis scripts (scripts/screen_table.py, compare_with_paper.py, curves_table.py) on hand-made inputs
+"""Tests of the analysis scripts (scripts/screen_table.py, compare_with_paper.py, curves_table.py, compare_jobs.py) on
+hand-made inputs
 with hand-computed answers. Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3."""
 import csv
 import json
@@ -36,6 +37,7 @@ def close(a, b, tol=1e-9):
 screen = load("screen_table")
 compare = load("compare_with_paper")
 curves = load("curves_table")
+jobs = load("compare_jobs")
 
 # Two runs of 12 generations: run 0 has reproductive matings 0.1 g, run 1 0.1 g + 0.2; batteries 2 g and 2 g + 4.
 # The mean over runs of reproductive matings is 0.1 g + 0.1: first >= 0.5 at g = 4. Window 3..12 at G = 12:
@@ -110,6 +112,31 @@ with tempfile.TemporaryDirectory() as d:
     check(close(c, 3.5) and close(m, 0.5 + 0.5 + 1.0), "captures and matings per lifetime: %r %r" % (c, m))
     check(close(first, 1.0) and close(fourth, 6.0) and close(last, 6.0) and close(alive, 0.5),
           "per-100-step rates: %r %r %r %r" % (first, fourth, last, alive))
+
+# compare_jobs: job A has two runs with batteries 10 and 12 at every generation (mean 11, SE stdev / sqrt 2 = 1),
+# job B 13 and 15 (mean 14, SE 1): z = 3 / sqrt(2) = 2.1213 at G = 10; alpha equal in both (z = 0). A scheme in
+# only one job is left out.
+def job_rows(batteries, alpha, extra_scheme=False):
+    rows = []
+    for run, value in enumerate(batteries):
+        for g in range(1, 11):
+            rows.append({"run": str(run), "selection": "embodied", "generation": str(g), "batteries_mean": str(value),
+                         "alpha_mean": str(alpha), "reproductive_matings_mean": "1", "matings_mean": "2",
+                         "gamma_mean": "0.9", "lambda_mean": "0.5", "tau_mean": "0.1"})
+            if extra_scheme:
+                rows.append(dict(rows[-1], selection="centralized"))
+    return rows
+
+
+found = jobs.compare(job_rows([10, 12], 0.2, extra_scheme=True), job_rows([13, 15], 0.2), [10])
+by_label = {c[1]: c for c in found}
+check(len(found) == 7 and {c[0] for c in found} == {"embodied"}, "one scheme, seven quantities: %r" % len(found))
+check(close(by_label["batteries"][3][0], 11) and close(by_label["batteries"][3][1], 1)
+      and close(by_label["batteries"][4][0], 14) and close(by_label["batteries"][5], 3 / math.sqrt(2)),
+      "batteries comparison: %r" % (by_label["batteries"],))
+check(by_label["alpha"][5] == 0.0, "equal quantities, z = 0")
+n, within1, within2, largest = jobs.summary(found)
+check((n, within1, within2) == (7, 6, 6) and largest[1] == "batteries", "summary: %r" % ((n, within1, within2),))
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))

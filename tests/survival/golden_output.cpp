@@ -3,7 +3,7 @@
 // populations stored in tests/survival/golden/. It guards every optimization of the hot loop: the same seed must
 // give the same outputs before and after. A deliberate change of the model
 // regenerates the files with  EMBEVO_UPDATE_GOLDEN=1 ./build/tests/test_survival_golden_output
-// (and the change is explained in the commit).
+// (and the change is explained in the commit); a build with EMBEVO_PORTABLE_MATH has its own, in golden/portable/.
 #include "survival/config/survival_config.hpp"
 #include "survival/experiment/evolution_run.hpp"
 #include "survival/experiment/outputs.hpp"
@@ -19,7 +19,13 @@
 
 namespace {
 
-const std::filesystem::path golden_dir = std::filesystem::path(EMBEVO_TESTS_DIR) / "survival" / "golden";
+const std::filesystem::path evolved_dir = std::filesystem::path(EMBEVO_TESTS_DIR) / "survival" / "golden";
+// A portable build (EMBEVO_PORTABLE_MATH) computes other bits than the C library's, the same on every platform.
+#ifdef EMBEVO_PORTABLE_MATH
+const std::filesystem::path golden_dir = evolved_dir / "portable";
+#else
+const std::filesystem::path golden_dir = evolved_dir;
+#endif
 
 survival::SurvivalConfig golden_config() {
   survival::SurvivalConfig c;  // the paper's settings, smaller subpopulations and lifetimes
@@ -72,7 +78,7 @@ TEST_CASE("an evolved population continued for two generations reproduces the go
   config.run.save_every = 0;
   const auto layout = survival::paper_genotype_layout(config.genotype);
   const survival::PopulationFile evolved =
-      survival::read_population_file(golden_dir / "evolved_population.json", layout.size());
+      survival::read_population_file(evolved_dir / "evolved_population.json", layout.size());
   REQUIRE(evolved.genotypes.size() ==
           static_cast<std::size_t>(config.robots * config.evolution.num_virtual_agents));
   std::string csv = survival::generations_csv_header();

@@ -125,6 +125,10 @@ function(embevo_add_survival_program_tests)
   # 2 threads and with 1: transfer.csv and config.json must not depend on the thread count, and must be the
   # stored ones (a change of the model regenerates them: EMBEVO_UPDATE_GOLDEN=1 ctest -R transfer_golden).
   set(transfer_golden "--runs|2|--trials|5|--phase1|5|--phase2|5|--seed|1|--quiet")
+  set(transfer_golden_dir "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/golden/transfer")
+  if(EMBEVO_PORTABLE_MATH)  # other bits than the C library's, the same on every platform
+    set(transfer_golden_dir "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/golden/portable/transfer")
+  endif()
   foreach(threads 1 2)
     add_test(NAME transfer_golden_threads${threads}
       COMMAND ${CMAKE_COMMAND} -DMODE=run "-DPROGRAM=$<TARGET_FILE:transfer>"
@@ -134,7 +138,7 @@ function(embevo_add_survival_program_tests)
     set_tests_properties(transfer_golden_threads${threads} PROPERTIES FIXTURES_SETUP transfer_golden_out${threads})
     add_test(NAME transfer_golden_output_threads${threads}
       COMMAND ${CMAKE_COMMAND} -DMODE=golden "-DOUT=${dir}/transfer_golden${threads}"
-        "-DGOLDEN=${CMAKE_CURRENT_FUNCTION_LIST_DIR}/golden/transfer" "-DFILES=transfer.csv|config.json" -P ${script})
+        "-DGOLDEN=${transfer_golden_dir}" "-DFILES=transfer.csv|config.json" -P ${script})
     set_tests_properties(transfer_golden_output_threads${threads} PROPERTIES
       FIXTURES_REQUIRED transfer_golden_out${threads})
   endforeach()

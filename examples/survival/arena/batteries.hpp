@@ -17,6 +17,7 @@
 #include "survival/arena/motion.hpp"
 
 #include <embevo/checkpoint/state_stream.hpp>
+#include <embevo/math/backend.hpp>
 #include <embevo/random/distributions.hpp>
 
 #include <algorithm>
@@ -159,7 +160,7 @@ class BatteryField {
     for (int& c : captures_out) c = 0;
     const double reach = config_.capture_distance * config_.capture_distance;
     const bool windowed = config_.capture_half_angle < std::numbers::pi;
-    const double cos_window = std::cos(config_.capture_half_angle);
+    const double cos_window = embevo::DefaultMath::cos(config_.capture_half_angle);
     int total = 0;
     for (const int i : order) {
       assert(i >= 0 && static_cast<std::size_t>(i) < robots.size());

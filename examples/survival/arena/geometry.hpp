@@ -3,6 +3,8 @@
 // y to the robot's left. Headings in radians, counter-clockwise from the world x axis.
 #pragma once
 
+#include <embevo/math/backend.hpp>
+
 #include <cmath>
 #include <numbers>
 
@@ -45,13 +47,15 @@ struct Pose {
     return {position.x + c * local.x - s * local.y, position.y + s * local.x + c * local.y};
   }
   // (cos heading, sin heading).
-  [[nodiscard]] Vec2 heading_direction() const noexcept { return {std::cos(heading), std::sin(heading)}; }
+  [[nodiscard]] Vec2 heading_direction() const noexcept {
+    const auto sc = embevo::DefaultMath::sincos(heading);  // DefaultMath: libm's, or portable (docs/math.md)
+    return {sc.cos, sc.sin};
+  }
   // A world point in this robot's frame.
   [[nodiscard]] Vec2 to_local(Vec2 world) const noexcept {
     const Vec2 d = world - position;
-    const double c = std::cos(heading);
-    const double s = std::sin(heading);
-    return {c * d.x + s * d.y, -s * d.x + c * d.y};
+    const Vec2 u = heading_direction();
+    return {u.x * d.x + u.y * d.y, -u.y * d.x + u.x * d.y};
   }
 };
 

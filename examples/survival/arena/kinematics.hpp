@@ -15,6 +15,8 @@
 
 #include "survival/arena/geometry.hpp"
 
+#include <embevo/math/backend.hpp>
+
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -77,8 +79,9 @@ struct CommandArc {
     turn = twist.angular * dt_s;
     straight = std::abs(turn) < detail::kStraightTurn;
     twice_radius = straight ? 0.0 : 2.0 * distance / turn;
-    cos_half_turn = std::cos(0.5 * turn);
-    sin_half_turn = std::sin(0.5 * turn);
+    const auto sc = embevo::DefaultMath::sincos(0.5 * turn);
+    cos_half_turn = sc.cos;
+    sin_half_turn = sc.sin;
   }
 
   // A straight move of `distance_m` along the start heading, whatever the wheels (the slide of motion.hpp).
@@ -110,8 +113,8 @@ class StepArc {
 
   // Centre position after the fraction f of the step.
   [[nodiscard]] Vec2 position_at(double f) const noexcept {
-    const double half = half_turn_at(f);
-    return position_at(f, std::cos(half), std::sin(half));
+    const auto sc = embevo::DefaultMath::sincos(half_turn_at(f));
+    return position_at(f, sc.cos, sc.sin);
   }
 
   // The same, given the cosine and sine of half_turn_at(f) (the collision search tracks them without trig).

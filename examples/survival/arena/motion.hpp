@@ -21,6 +21,7 @@
 #include "survival/arena/geometry.hpp"
 #include "survival/arena/kinematics.hpp"
 
+#include <embevo/math/backend.hpp>
 #include <embevo/random/distributions.hpp>
 
 #include <algorithm>
@@ -156,7 +157,7 @@ struct PathBlocker {
         return earliest;
       }
       const Vec2 w = offset * turn + Vec2{-arc.sin_start(), arc.cos_start()} * arc.distance();
-      alpha = std::atan2(w.y, w.x) + 0.5 * std::numbers::pi;
+      alpha = embevo::DefaultMath::atan2(w.y, w.x) + 0.5 * std::numbers::pi;
       break;
     }
   }
@@ -235,22 +236,25 @@ inline Sweep sweep(const StepArc& arc, double cos_end, double sin_end, std::span
     return free;
   };
   // At hi = 1 the half turn's cosine and sine are the command's.
-  double cos_hi = hi == 1.0 ? cos_end : std::cos(arc.half_turn_at(hi));
-  double sin_hi = hi == 1.0 ? sin_end : std::sin(arc.half_turn_at(hi));
+  const auto sc_hi =
+      hi == 1.0 ? embevo::math::SinCos{sin_end, cos_end} : embevo::DefaultMath::sincos(arc.half_turn_at(hi));
+  double cos_hi = sc_hi.cos;
+  double sin_hi = sc_hi.sin;
   if (hi == 1.0 && end_is_free(1.0, cos_hi, sin_hi)) return {1.0, arc.position_at(1.0, cos_hi, sin_hi), 1.0};
   // A robot pressed against an obstacle: if the bisection's smallest probe, hi 2^-n, is blocked, every probe is
   // (the test is monotone below hi) and the bisection would end at 0. One test instead of n.
   const int iterations = arena.contact_bisection_iterations;
   // hi 2^-iterations, exactly (iterations <= 64 and hi in (0, 1]: no subnormal), without ldexp's call.
   const double smallest = hi * std::bit_cast<double>(static_cast<std::uint64_t>(1023 - iterations) << 52);
-  if (!end_is_free(smallest, std::cos(arc.half_turn_at(smallest)), std::sin(arc.half_turn_at(smallest)))) {
+  const auto sc_smallest = embevo::DefaultMath::sincos(arc.half_turn_at(smallest));
+  if (!end_is_free(smallest, sc_smallest.cos, sc_smallest.sin)) {
     return {0.0, arc.start().position, smallest};
   }
 
   // Bisection on the fraction. The chord direction at the midpoint bisects the directions at the ends, so the
   // midpoint's cosine and sine are the ends' sums divided by 2 cos(span / 2), span the angle between the ends;
   // the span halves at every level, so its cosine follows the half-angle formula, not the probes: no trig per
-  // probe and no dependence on the outcomes. A step turning more than pi falls back to std::cos and std::sin.
+  // probe and no dependence on the outcomes. A step turning more than pi falls back to a sine and cosine.
   const bool bisect_directions = std::abs(arc.turn()) <= std::numbers::pi;
   double cos_span = cos_hi;  // the ends are f = 0 (direction (1, 0)) and f = hi
   double lo = 0.0;
@@ -266,9 +270,9 @@ inline Sweep sweep(const StepArc& arc, double cos_end, double sin_end, std::span
       c = (cos_lo + cos_hi) * scale;
       s = (sin_lo + sin_hi) * scale;
     } else {
-      const double half = arc.half_turn_at(mid);
-      c = std::cos(half);
-      s = std::sin(half);
+      const auto sc = embevo::DefaultMath::sincos(arc.half_turn_at(mid));
+      c = sc.cos;
+      s = sc.sin;
     }
     const bool free = end_is_free(mid, c, s);
     lo = free ? mid : lo;

@@ -9,6 +9,7 @@
 
 #include "survival/arena/geometry.hpp"
 
+#include <embevo/math/backend.hpp>
 #include <embevo/random/distributions.hpp>
 
 #include <cassert>
@@ -100,7 +101,7 @@ struct AngleBound {
   double cosine_squared;
 
   explicit AngleBound(double half_angle) noexcept
-      : cosine(std::cos(half_angle)), cosine_squared(cosine * cosine) {}
+      : cosine(embevo::DefaultMath::cos(half_angle)), cosine_squared(cosine * cosine) {}
 
   [[nodiscard]] bool admits(double projection, double norm_squared) const noexcept {
     // Non-short-circuit & and |: the signs of random scenes are unpredictable branches, a set-and-combine is not.
@@ -129,7 +130,13 @@ inline double detection_range(double abs_angle, double central_range, const Visi
   if (!(abs_angle <= c.field_of_view_half_angle)) return 0.0;
   if (abs_angle <= c.full_range_half_angle) return central_range;
   const double t = (abs_angle - c.full_range_half_angle) * inverse_band_width;
-  if (c.falloff == RangeFalloff::geometric) return central_range * std::pow(c.edge_range / central_range, t);
+  if (c.falloff == RangeFalloff::geometric) {  // (edge / central)^t
+    if constexpr (embevo::DefaultMath::portable) {
+      return central_range * embevo::DefaultMath::exp(t * embevo::DefaultMath::log(c.edge_range / central_range));
+    } else {
+      return central_range * std::pow(c.edge_range / central_range, t);
+    }
+  }
   return central_range + (c.edge_range - central_range) * t;
 }
 
@@ -177,7 +184,7 @@ std::pair<double, double> standard_normal_pair(G& rng) noexcept {
     v = 2.0 * embevo::uniform01(rng) - 1.0;
     s = u * u + v * v;
   } while (s >= 1.0 || s == 0.0);
-  const double f = std::sqrt(-2.0 * std::log(s) / s);
+  const double f = std::sqrt(-2.0 * embevo::DefaultMath::log(s) / s);
   return {u * f, v * f};
 }
 
@@ -199,7 +206,7 @@ class Closest {
     if (!(k.full_range.admits(local_target.x, d2) | (d2 <= c.edge_range * c.edge_range))) {
       // The falloff band, where the range depends on the angle. (Bracketing the angle from its cosine to
       // skip this atan2 was measured slower: the extra square root, division and branches cost more.)
-      abs_angle = std::atan2(std::abs(local_target.y), local_target.x);
+      abs_angle = embevo::DefaultMath::atan2(std::abs(local_target.y), local_target.x);
       const double range = detection_range(abs_angle, central_range_, c, k.inverse_band_width);
       if (!(d2 <= range * range)) return;
     }
@@ -212,7 +219,8 @@ class Closest {
   // The true (noise-free) sighting of the closest visible candidate.
   [[nodiscard]] Sighting sighting() const noexcept {
     if (!found_) return {};
-    const double angle = abs_angle_ >= 0.0 ? std::copysign(abs_angle_, local_.y) : std::atan2(local_.y, local_.x);
+    const double angle =
+        abs_angle_ >= 0.0 ? std::copysign(abs_angle_, local_.y) : embevo::DefaultMath::atan2(local_.y, local_.x);
     return {true, angle, std::sqrt(limit_)};
   }
 

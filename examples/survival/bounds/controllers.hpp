@@ -18,6 +18,7 @@
 #include "survival/config/survival_config.hpp"
 #include "survival/task/survival_agent.hpp"
 
+#include <embevo/math/backend.hpp>
 #include <embevo/random/distributions.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
@@ -146,7 +147,7 @@ class OracleForager {
   [[nodiscard]] double steps_to(const Pose& pose, Vec2 pack, const ArenaSetup& s) const {
     const Vec2 jaw = pose.to_world(s.robot.jaw);
     const Vec2 to = pack - jaw;
-    const double bearing = std::abs(wrap_angle(std::atan2(to.y, to.x) - pose.heading));
+    const double bearing = std::abs(wrap_angle(embevo::DefaultMath::atan2(to.y, to.x) - pose.heading));
     const WheelPair& straight = actions_[forage::ahead];
     const WheelPair& spin = actions_[forage::spin_left];
     const double step_length = std::abs(straight[0] + straight[1]) / 2.0 * kMetresPerMillimetre * s.arena.step_seconds;
@@ -281,7 +282,7 @@ class OracleMater {
   static double cost(const Pose& me, const Pose& other, const ArenaSetup& s) {
     const Vec2 port = me.to_world(s.robot.ir_port);
     const Vec2 to = other.to_world(s.robot.ir_port) - port;
-    const double bearing = std::abs(wrap_angle(std::atan2(to.y, to.x) - me.heading));
+    const double bearing = std::abs(wrap_angle(embevo::DefaultMath::atan2(to.y, to.x) - me.heading));
     const double beyond = std::max(0.0, to.norm() - 0.8 * s.infrared.range);
     return bearing + 4.0 * beyond;
   }

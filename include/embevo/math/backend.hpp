@@ -3,8 +3,10 @@
 //   LibmMath      the C library's (std::exp, ...): fast and accurate, but its last bits differ between C libraries
 //                 and platforms (glibc versions, macOS, Windows);
 //   PortableMath  embevo::math (elementary.hpp): the same bits on every IEEE-754 platform and compiler.
-// DefaultMath is the one the library's components use unless told otherwise. It stays LibmMath until the survival
-// task's outputs are regenerated with the portable functions (docs/math.md); then it becomes PortableMath.
+// DefaultMath is the one the library's components use unless told otherwise: LibmMath, or PortableMath when
+// EMBEVO_PORTABLE_MATH is defined (the CMake option of the same name defines it for every user of the target, so
+// that all translation units agree). With it, a seed gives the same bits on every IEEE-754 platform and compiler
+// (docs/math.md, "A portable build").
 #pragma once
 
 #include <embevo/math/elementary.hpp>
@@ -21,6 +23,8 @@ struct LibmMath {
   [[nodiscard]] static double sin(double x) noexcept { return std::sin(x); }
   [[nodiscard]] static double cos(double x) noexcept { return std::cos(x); }
   [[nodiscard]] static double atan2(double y, double x) noexcept { return std::atan2(y, x); }
+  // Both of one argument; GCC makes the pair one sincos call, with the bits of std::sin and std::cos.
+  [[nodiscard]] static math::SinCos sincos(double x) noexcept { return {std::sin(x), std::cos(x)}; }
 };
 
 struct PortableMath {
@@ -30,6 +34,7 @@ struct PortableMath {
   [[nodiscard]] static double sin(double x) noexcept { return math::sin(x); }
   [[nodiscard]] static double cos(double x) noexcept { return math::cos(x); }
   [[nodiscard]] static double atan2(double y, double x) noexcept { return math::atan2(y, x); }
+  [[nodiscard]] static math::SinCos sincos(double x) noexcept { return math::sincos(x); }
 };
 
 // A type that provides the elementary functions the components call.
@@ -40,6 +45,10 @@ concept MathBackend = requires(double x) {
   { M::atan2(x, x) } -> std::same_as<double>;
 };
 
+#ifdef EMBEVO_PORTABLE_MATH
+using DefaultMath = PortableMath;
+#else
 using DefaultMath = LibmMath;
+#endif
 
 }  // namespace embevo

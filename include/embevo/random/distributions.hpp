@@ -3,6 +3,7 @@
 // draws everywhere. Each takes the engine by reference: no state is hidden here.
 #pragma once
 
+#include <embevo/math/backend.hpp>
 #include <embevo/math/elementary.hpp>
 
 #include <array>
@@ -60,7 +61,7 @@ int uniform_int(G& rng, int lo, int hi) noexcept {
 }
 
 // Standard normal by Marsaglia's polar method. Stateless: the second variate of each pair is discarded, so
-// a draw depends only on the engine's state.
+// a draw depends only on the engine's state. Its log is DefaultMath's (portable with EMBEVO_PORTABLE_MATH).
 template <RandomEngine64 G>
 double standard_normal(G& rng) noexcept {
   double u = 0.0;
@@ -70,7 +71,7 @@ double standard_normal(G& rng) noexcept {
     const double v = 2.0 * uniform01(rng) - 1.0;
     s = u * u + v * v;
   } while (s >= 1.0 || s == 0.0);
-  return u * std::sqrt(-2.0 * std::log(s) / s);
+  return u * std::sqrt(-2.0 * DefaultMath::log(s) / s);
 }
 
 // Normal with the given mean and standard deviation (Marsaglia's polar method).

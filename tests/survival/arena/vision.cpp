@@ -1,5 +1,6 @@
 #include "survival/arena/vision.hpp"
 
+#include <embevo/math/backend.hpp>
 #include <embevo/random/xoshiro256.hpp>
 
 #include <catch2/catch.hpp>
@@ -599,7 +600,8 @@ TEST_CASE("body_points from a given heading vector are the body points of the po
                            embevo::uniform_real(rng, -std::numbers::pi, std::numbers::pi)};
     const survival::RobotGeometry g{};
     const survival::BodyPoints direct = survival::body_points(p, g);
-    const survival::BodyPoints given = survival::body_points(p, {std::cos(p.heading), std::sin(p.heading)}, g);
+    const auto sc = embevo::DefaultMath::sincos(p.heading);  // the pose's own sine and cosine (docs/math.md)
+    const survival::BodyPoints given = survival::body_points(p, {sc.cos, sc.sin}, g);
     for (const auto& [a, b] : {std::pair{direct.camera, given.camera}, std::pair{direct.face, given.face},
                                std::pair{direct.tail_led, given.tail_led},
                                std::pair{direct.heading_direction, given.heading_direction}}) {

@@ -16,6 +16,15 @@ TEST_CASE("fnv1a64: the published test values", "[model_fingerprint]") {
   CHECK(fnv1a64("foobar") == 0x85944171f73967e8ULL);
 }
 
+// The probe tells the two sources of elementary functions apart: the tiny run alone did not (its outputs were
+// the same in the default and the portable build).
+TEST_CASE("math_probe: the same every time, another for the C library's functions than for embevo::math",
+          "[model_fingerprint]") {
+  CHECK(math_probe<embevo::LibmMath>() == math_probe<embevo::LibmMath>());
+  CHECK(math_probe<embevo::PortableMath>() == math_probe<embevo::PortableMath>());
+  CHECK(math_probe<embevo::LibmMath>() != math_probe<embevo::PortableMath>());
+}
+
 TEST_CASE("model fingerprint: 16 hex digits, the same every time, another for another model", "[model_fingerprint]") {
   const std::string a = model_fingerprint();
   REQUIRE(a.size() == 16);
