@@ -34,6 +34,9 @@ TEST_CASE("LibmMath is the C library's, PortableMath is embevo::math's") {
     if (x > 0.0) {
       CHECK(embevo::LibmMath::log(x) == std::log(x));
       CHECK(embevo::PortableMath::log(x) == embevo::math::log(x));
+      CHECK(embevo::LibmMath::pow(x, 0.37) == std::pow(x, 0.37));
+      CHECK(embevo::PortableMath::pow(x, 0.37) == embevo::math::exp(0.37 * embevo::math::log(x)));
+      CHECK(embevo::PortableMath::pow(x, 0.37) == Approx(std::pow(x, 0.37)).epsilon(4e-16));
     }
   }
 }

@@ -130,12 +130,8 @@ inline double detection_range(double abs_angle, double central_range, const Visi
   if (!(abs_angle <= c.field_of_view_half_angle)) return 0.0;
   if (abs_angle <= c.full_range_half_angle) return central_range;
   const double t = (abs_angle - c.full_range_half_angle) * inverse_band_width;
-  if (c.falloff == RangeFalloff::geometric) {  // (edge / central)^t
-    if constexpr (embevo::DefaultMath::portable) {
-      return central_range * embevo::DefaultMath::exp(t * embevo::DefaultMath::log(c.edge_range / central_range));
-    } else {
-      return central_range * std::pow(c.edge_range / central_range, t);
-    }
+  if (c.falloff == RangeFalloff::geometric) {
+    return central_range * embevo::DefaultMath::pow(c.edge_range / central_range, t);
   }
   return central_range + (c.edge_range - central_range) * t;
 }

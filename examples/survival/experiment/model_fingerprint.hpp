@@ -17,7 +17,6 @@
 #include <embevo/math/backend.hpp>
 
 #include <bit>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -34,8 +33,8 @@ namespace survival {
   return hash;
 }
 
-// FNV-1a of the bits of M's exp, log, sin and cos, atan2 and the camera's pow (survival/arena/vision.hpp) at 4096
-// arguments each, spread over the ranges the model uses.
+// FNV-1a of the bits of M's exp, log, sin and cos, atan2 and pow at 4096 arguments each, spread over the ranges
+// the model uses.
 template <class M>
 [[nodiscard]] std::uint64_t math_probe() {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -56,11 +55,7 @@ template <class M>
     mix(sc.sin);
     mix(sc.cos);
     mix(M::atan2(x, 3.0 - 7.0 * u));
-    if constexpr (M::portable) {
-      mix(M::exp(u * M::log(0.3 + u)));
-    } else {
-      mix(std::pow(0.3 + u, u));
-    }
+    mix(M::pow(0.3 + u, u));
   }
   return hash;
 }

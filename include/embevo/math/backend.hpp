@@ -25,6 +25,8 @@ struct LibmMath {
   [[nodiscard]] static double atan2(double y, double x) noexcept { return std::atan2(y, x); }
   // Both of one argument; GCC makes the pair one sincos call, with the bits of std::sin and std::cos.
   [[nodiscard]] static math::SinCos sincos(double x) noexcept { return {std::sin(x), std::cos(x)}; }
+  // x^y for x > 0.
+  [[nodiscard]] static double pow(double x, double y) noexcept { return std::pow(x, y); }
 };
 
 struct PortableMath {
@@ -35,6 +37,10 @@ struct PortableMath {
   [[nodiscard]] static double cos(double x) noexcept { return math::cos(x); }
   [[nodiscard]] static double atan2(double y, double x) noexcept { return math::atan2(y, x); }
   [[nodiscard]] static math::SinCos sincos(double x) noexcept { return math::sincos(x); }
+  // x^y for x > 0, as exp(y log x): log's rounding error is multiplied by |y log x|, so this is within about
+  // 1 + |y log x| ulp, enough where |y log x| is small (the camera's fall-off: at most |log(0.2 / 1.2)| = 1.8
+  // with the paper's ranges).
+  [[nodiscard]] static double pow(double x, double y) noexcept { return math::exp(y * math::log(x)); }
 };
 
 // A type that provides the elementary functions the components call.
