@@ -59,13 +59,24 @@ def summary(comparisons):
     return len(comparisons), within1, within2, largest
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Bad arguments end with one line (the project's rule for bad input), not argparse's usage block."""
+
+    def error(self, message):
+        print("compare_jobs.py: %s (see --help)" % message, file=sys.stderr)
+        sys.exit(2)
+
+
 def main(argv):
-    parser = argparse.ArgumentParser(prog="compare_jobs.py", description="Are two survival jobs the same model?")
+    parser = OneLineParser(prog="compare_jobs.py", description="Are two survival jobs the same model?")
     parser.add_argument("--generations", default="50,100,150", help="the generations G to compare at")
     parser.add_argument("--markdown", action="store_true", help="a markdown table")
     parser.add_argument("dirs", nargs=2, metavar="DIR", help="two survival output folders")
     args = parser.parse_args(argv)
-    generations = [int(g) for g in args.generations.split(",")]
+    try:
+        generations = [int(g) for g in args.generations.split(",")]
+    except ValueError:
+        parser.error("--generations: expected comma-separated integers, got %r" % args.generations)
     markdown = args.markdown
     dirs = args.dirs
     rows = []
@@ -87,7 +98,8 @@ def main(argv):
         if markdown:
             print("| %s | %s | %d | %.4g ± %.2g | %.4g ± %.2g | %+.2f |" % (selection, label, g, ma, sa, mb, sb, z))
         else:
-            print("%-12s %-21s %4d  %10.4g ± %-8.2g %10.4g ± %-8.2g z %+.2f" % (selection, label, g, ma, sa, mb, sb, z))
+            print("%-12s %-21s %4d  %10.4g ± %-8.2g %10.4g ± %-8.2g z %+.2f"
+                  % (selection, label, g, ma, sa, mb, sb, z))
     n, within1, within2, largest = summary(comparisons)
     print("%d comparisons: %d within 1 standard error, %d within 2; the largest |z| %.2f (%s %s at %d)"
           % (n, within1, within2, abs(largest[5]), largest[0], largest[1], largest[2]))

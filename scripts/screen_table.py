@@ -2,7 +2,7 @@
 """The screening table of the reproduction study (docs/RESULTS.md, "Screening"): one row per variant and
 selection scheme, from `survival` output folders.
 
-Usage: screen_table.py [--generations 50,100,150] [--markdown] NAME=DIR [NAME=DIR ...]
+Usage: screen_table.py [--generations 50,100,150] [--markdown | --compact BASE] NAME=DIR [NAME=DIR ...]
 
 For each DIR/generations.csv and each selection scheme in it:
   sustainable   the first generation at which the mean over runs of the agents' mean reproductive matings
@@ -17,6 +17,10 @@ For each DIR/generations.csv and each selection scheme in it:
                 generation); given on each row of a variant that has both schemes, 100 and 150 among the G;
   bounds        when DIR/bounds/bounds_summary.json exists (the bounds program on the variant's config): the
                 oracle forager's captures and the oracle mater's matings per lifetime.
+  --compact BASE  instead: one markdown row per variant (both schemes side by side, as in docs/RESULTS.md), sorted
+                by D, with the calibration rule's candidate test against the variant named BASE: a candidate moves
+                reproductive matings or batteries at generation 100 towards Figure 4's target (7 and 42) by more
+                than 2 standard errors of the difference in at least one scheme, and none away by more than 2.
 Standard library only (Debian's /usr/bin/python3).
 """
 import csv
@@ -101,9 +105,81 @@ def fmt(m, se, digits=2):
     return f"{m:.{digits}f} ± {se:.{digits}f}"
 
 
+FIGURE4_AT_100 = {"repro": 7.0, "batteries": 42.0}
+SCHEME_LABELS = {"embodied": "EE", "centralized": "C"}
+
+
+def rule_moves(base, variant):
+    """The calibration rule's test of one variant against the base (docs/RESULTS.md). Both arguments map
+    (scheme, quantity) -> (mean, standard error) for quantity "repro" and "batteries" at generation 100. Returns
+    (is_candidate, moves), moves listing each change beyond 2 standard errors of the difference as
+    (scheme, quantity, z), z > 0 towards the target, < 0 away from it."""
+    moves = []
+    for key, (m, se) in sorted(variant.items()):
+        if key not in base:
+            continue
+        bm, bse = base[key]
+        spread = math.sqrt(se * se + bse * bse)
+        if spread == 0 or math.isnan(spread):
+            continue
+        z = abs(m - bm) / spread
+        if z <= 2:
+            continue
+        target = FIGURE4_AT_100[key[1]]
+        towards = abs(m - target) < abs(bm - target)
+        moves.append((key[0], key[1], z if towards else -z))
+    candidate = any(z > 0 for _, _, z in moves) and not any(z < 0 for _, _, z in moves)
+    return candidate, moves
+
+
+def compact_table(lines, base_name):
+    """One row per variant from the per-scheme lines of main(); see --compact."""
+    by_variant = {}
+    for line in lines:
+        by_variant.setdefault(line[0], {})[line[1]] = line
+    if base_name not in by_variant:
+        sys.exit(f"screen_table.py: --compact {base_name}: no variant of that name")
+
+    def at100(rows):
+        out = {}
+        for scheme, line in rows.items():
+            for quantity, column in (("repro", "repro 100"), ("batteries", "batteries 100")):
+                text = line[HEADER_INDEX[column]]
+                if "±" in text:
+                    m, se = (float(x) for x in text.split("±"))
+                    out[(scheme, quantity)] = (m, se)
+        return out
+
+    base = at100(by_variant[base_name])
+    table = []
+    for name, rows in by_variant.items():
+        if set(rows) != {"embodied", "centralized"}:
+            continue
+        candidate, moves = rule_moves(base, at100(rows))
+        ee, c = rows["embodied"], rows["centralized"]
+
+        def pair(column):
+            i = HEADER_INDEX[column]
+            return f"{ee[i]} / {c[i]}"
+        d = ee[HEADER_INDEX["D"]]
+        moved = ", ".join(f"{SCHEME_LABELS[s]} {q} {z:+.1f}" for s, q, z in moves) or "-"
+        table.append((float(d) if d != "-" else math.inf, name, [
+            name, d, pair("sustainable"), pair("repro 100"), pair("batteries 100"), pair("batteries 150"),
+            pair("tau median 150"), moved, "yes" if candidate else "no"]))
+    print("| variant | D | sustainable EE / C | repro. matings 100, EE / C | batteries 100, EE / C | "
+          "batteries 150, EE / C | τ median 150, EE / C | beyond 2 SE of " + base_name + " | candidate |")
+    print("|" + "---|" * 9)
+    for _, _, row in sorted(table, key=lambda t: (t[0], t[1])):
+        print("| " + " | ".join(row) + " |")
+
+
+HEADER_INDEX = {}
+
+
 def main(argv):
     generations = [50, 100, 150]
     markdown = False
+    compact = None
     variants = []
     i = 0
     while i < len(argv):
@@ -115,6 +191,12 @@ def main(argv):
         if a == "--markdown":
             markdown = True
             i += 1
+            continue
+        if a == "--compact":
+            if i + 1 >= len(argv):
+                sys.exit("screen_table.py: --compact needs the name of the base variant")
+            compact = argv[i + 1]
+            i += 2
             continue
         if "=" not in a:
             sys.exit(f"screen_table.py: expected NAME=DIR, got {a!r}")
@@ -128,6 +210,9 @@ def main(argv):
     for g in generations:
         header += [f"repro {g}", f"matings {g}", f"batteries {g}"]
     header += [f"tau median {generations[-1]}", "D", "oracle captures", "oracle matings"]
+    HEADER_INDEX.update({column: i for i, column in enumerate(header)})
+    if compact is not None and not {100, 150} <= set(generations):
+        sys.exit("screen_table.py: --compact needs generations 100 and 150 among --generations")
     targets = {"embodied": 5.0, "centralized": 10.0}
     lines = []
     for name, folder in variants:
@@ -172,7 +257,9 @@ def main(argv):
                         oracle[1] = f"{c['matings_per_lifetime']:.1f}"
         for line in variant_lines:
             lines.append(line + [d] + oracle)
-    if markdown:
+    if compact is not None:
+        compact_table(lines, compact)
+    elif markdown:
         print("| " + " | ".join(header) + " |")
         print("|" + "---|" * len(header))
         for line in lines:

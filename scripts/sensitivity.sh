@@ -10,7 +10,9 @@
 #   --runs, --generations, --seed   per variant and scheme (default 8 x 150, seed 7)
 #   --stage     singles: each reading alone; combos: the combinations below; all (default): both
 #   --only      run just these variants (names as in the lists below)
-#   --out       output root (default out/sensitivity): one survival folder per variant, table.md, table.csv
+#   --out       output root (default out/sensitivity): one survival folder per variant, table.md, table.csv, and
+#               table_rule.md (when "base" is among the variants at 150 generations or more: one row per variant,
+#               sorted by the distance D to Figure 4, with the calibration rule's candidate test against base)
 #   --sweep FILE  instead of running: write the variants (of --stage, --only) as a sweep file for survival --sweep
 #               (docs/CLUSTER.md), so that the screen runs as one job (resumable, shardable, over MPI), and print
 #               its command; each point's folder is then the folder this script writes for that variant
@@ -181,3 +183,8 @@ gens="50,100,$generations"
 [[ $generations -le 100 ]] && gens="50,$generations"
 /usr/bin/python3 "$root/scripts/screen_table.py" --generations "$gens" --markdown "${table_args[@]}" | tee "$out/table.md"
 /usr/bin/python3 "$root/scripts/screen_table.py" --generations "$gens" "${table_args[@]}" >"$out/table.csv"
+# The calibration rule's view (docs/RESULTS.md): one row per variant, sorted by D, each tested against "base".
+if [[ " ${table_args[*]}" == *" base="* && $gens == *100*150* ]]; then
+  /usr/bin/python3 "$root/scripts/screen_table.py" --generations "$gens" --compact base "${table_args[@]}" \
+    >"$out/table_rule.md"
+fi

@@ -10,7 +10,7 @@ import math
 import os
 import sys
 import tempfile
-from contextlib import redirect_stdout
+from contextlib import redirect_stderr, redirect_stdout
 
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -66,6 +66,51 @@ with tempfile.TemporaryDirectory() as d:
     with redirect_stdout(out):
         screen.main(["--generations", "12", "--markdown", "x=" + d])
     check("| x | embodied | 2 | 4 |" in out.getvalue(), "the table's row: " + out.getvalue())
+
+# The calibration rule's candidate test (rule_moves): the difference's standard error is sqrt(se_a² + se_b²).
+# EE repro 3.0 ± 0.3 -> 4.1 ± 0.4: z = 1.1 / 0.5 = 2.2 towards 7, a candidate. 4.0 ± 0.4 (z = 2.0) is not beyond 2.
+# C batteries 30 ± 1 -> 26 ± 1 (z = 4 / sqrt 2 = 2.83, away from 42) vetoes it. Overshooting the target is away:
+# 6.5 ± 0.1 -> 8.5 ± 0.1 is 1.5 from 7 instead of 0.5, z = 2 / 0.1414 = 14.1.
+base = {("embodied", "repro"): (3.0, 0.3), ("centralized", "batteries"): (30.0, 1.0)}
+ok, moves = screen.rule_moves(base, {("embodied", "repro"): (4.1, 0.4), ("centralized", "batteries"): (30.5, 1.0)})
+check(ok and len(moves) == 1 and moves[0][:2] == ("embodied", "repro") and close(moves[0][2], 2.2, 1e-9),
+      "a move towards the target by 2.2 SE: %r" % (moves,))
+ok, moves = screen.rule_moves(base, {("embodied", "repro"): (4.0, 0.4), ("centralized", "batteries"): (30.0, 1.0)})
+check(not ok and moves == [], "exactly 2 SE is not beyond 2: %r" % (moves,))
+ok, moves = screen.rule_moves(base, {("embodied", "repro"): (4.1, 0.4), ("centralized", "batteries"): (26.0, 1.0)})
+check(not ok and any(q == "batteries" and close(z, -4 / math.sqrt(2)) for _, q, z in moves), "a veto: %r" % (moves,))
+ok, moves = screen.rule_moves({("embodied", "repro"): (6.5, 0.1)}, {("embodied", "repro"): (8.5, 0.1)})
+check(not ok and close(moves[0][2], -2 / math.sqrt(0.02)), "an overshoot moves away: %r" % (moves,))
+
+# --compact: two variants of 2 runs x 150 generations. "base": reproductive matings 1 and 2 (mean 1.5, SE 0.5),
+# batteries 20 and 22 (21 ± 1) in both schemes; "better": repro 5 and 6 (5.5 ± 0.5, z = 4 / sqrt 0.5 = 5.7
+# towards 7), batteries as the base. Sustainable (mean >= 0.5) at generation 1 in both. D of the base: per scheme
+# |1 - target| / target + |1.5 - 7| / 7 + 2 * |21 - 42| / 42: embodied 0.8 + 0.7857 + 1 = 2.5857, centralized
+# 0.9 + 0.7857 + 1 = 2.6857, D = 5.27.
+def variant_folder(d, name, repro):
+    os.makedirs(os.path.join(d, name))
+    with open(os.path.join(d, name, "generations.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for selection in ("centralized", "embodied"):
+            for run in (0, 1):
+                for g in range(1, 151):
+                    w.writerow([run, selection, g, repro[run], repro[run] + 1, 20 + 2 * run, 0.0])
+    return name + "=" + os.path.join(d, name)
+
+
+with tempfile.TemporaryDirectory() as d:
+    args = [variant_folder(d, "base", [1, 2]), variant_folder(d, "better", [5, 6])]
+    out = io.StringIO()
+    with redirect_stdout(out):
+        screen.main(["--compact", "base"] + args)
+    lines = out.getvalue().splitlines()
+    check(len(lines) == 4 and lines[2].startswith("| better |") and lines[3].startswith("| base | 5.27 |"),
+          "compact rows sorted by D: %r" % lines)
+    check(lines[2].endswith("| yes |") and "EE repro +5.7" in lines[2] and "C repro +5.7" in lines[2],
+          "the candidate and its moves: %r" % lines[2])
+    check(lines[3].endswith("| - | no |") and "| 1 / 1 |" in lines[3] and "21.0 ± 1.0 / 21.0 ± 1.0" in lines[3],
+          "the base row: %r" % lines[3])
 
 # Figure 8's τ median over all agents of all runs, from saved populations: generation 10 saved by both runs
 # (τ 0, 0.2, 0.1 and 0.4, 0.3, 0: sorted 0, 0, 0.1, 0.2, 0.3, 0.4, median (0.1 + 0.2) / 2 = 0.15), generation 20
@@ -137,6 +182,18 @@ check(close(by_label["batteries"][3][0], 11) and close(by_label["batteries"][3][
 check(by_label["alpha"][5] == 0.0, "equal quantities, z = 0")
 n, within1, within2, largest = jobs.summary(found)
 check((n, within1, within2) == (7, 6, 6) and largest[1] == "batteries", "summary: %r" % ((n, within1, within2),))
+
+# Bad arguments end with one line on stderr and exit status 2.
+for bad in (["only_one"], ["--generations", "x", "a", "b"], ["--bogus", "a", "b"]):
+    err = io.StringIO()
+    code = None
+    with redirect_stderr(err):
+        try:
+            code = jobs.main(bad)
+        except SystemExit as e:
+            code = e.code
+    check(code == 2 and len(err.getvalue().strip().splitlines()) == 1,
+          "bad arguments %r: %r %r" % (bad, code, err.getvalue()))
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))
