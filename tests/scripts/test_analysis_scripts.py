@@ -1,13 +1,16 @@
 #!/usr/bin/python3
-"""Tests of the analysis scripts (scripts/screen_table.py, compare_with_paper.py, curves_table.py, compare_jobs.py) on
+"""Tests of the analysis scripts (scripts/screen_table.py, compare_with_paper.py, curves_table.py, compare_jobs.py,
+time_budget.py) on
 hand-made inputs
 with hand-computed answers. Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3."""
 import csv
+import gzip
 import json
 import importlib.util
 import io
 import math
 import os
+import struct
 import sys
 import tempfile
 from contextlib import redirect_stderr, redirect_stdout
@@ -38,6 +41,7 @@ screen = load("screen_table")
 compare = load("compare_with_paper")
 curves = load("curves_table")
 jobs = load("compare_jobs")
+budget = load("time_budget")
 
 # Two runs of 12 generations: run 0 has reproductive matings 0.1 g, run 1 0.1 g + 0.2; batteries 2 g and 2 g + 4.
 # The mean over runs of reproductive matings is 0.1 g + 0.1: first >= 0.5 at g = 4. Window 3..12 at G = 12:
@@ -194,6 +198,56 @@ for bad in (["only_one"], ["--generations", "x", "a", "b"], ["--bogus", "a", "b"
             code = e.code
     check(code == 2 and len(err.getvalue().strip().splitlines()) == 1,
           "bad arguments %r: %r %r" % (bad, code, err.getvalue()))
+
+# time_budget: a replay of 2 frames, 2 robots, 1 battery, written by hand in the layout of docs/OUTPUTS.md.
+# Frame 0: robot 0 controlled, mating module, a tail LED and a battery in view, E 460; robot 1 controlled, foraging,
+# captures, mates with robot 0 reproductively, E 300. Frame 1: robot 0 idle (left out); robot 1 foraging, E NaN.
+# So 3 controlled steps, 1 in the mating module (share 1/3); 1 capture: 1/3 * 1200 = 400 per 1200, 1/2 * 1000 = 500
+# per 1000 foraging steps; 1 mating and 1 reproductive: 400 per 1200; the mating step saw a tail LED only and a
+# battery: shares 1; energies 460 and 300 (the NaN skipped): mean 380, 1/2 at E >= 450.
+def robot_record(flags, energy, partner, sightings):
+    record = bytearray(64)
+    struct.pack_into("<fff f I BBBb B", record, 0, 1.0, 1.0, 0.0, energy, 0, flags, 0, 1, partner, sightings)
+    return bytes(record)
+
+
+def write_replay(path, frames, compress=False):
+    header = json.dumps({"format": "embevo-replay", "version": 1, "frames": len(frames), "robots": 2,
+                         "batteries": 1, "frame_bytes": 4 + 8 + 2 * 64, "robot_bytes": 64}).encode()
+    header += b" " * ((-(len(b"embevo-replay\n") + len(header) + 1)) % 4)
+    body = b"".join(struct.pack("<I", i) + struct.pack("<ff", 0.5, 0.5) + b"".join(f) for i, f in enumerate(frames))
+    data = b"embevo-replay\n" + header + b"\n" + body + bytes(1215 * 4)
+    with open(path, "wb") as f:
+        f.write(gzip.compress(data) if compress else data)
+
+
+frames = [[robot_record(1 | 8, 460.0, -1, 2 | 1), robot_record(1 | 32 | 64, 300.0, 0, 1)],
+          [robot_record(0, 0.0, -1, 0), robot_record(1, float("nan"), -1, 0)]]
+with tempfile.TemporaryDirectory() as d:
+    write_replay(os.path.join(d, "a.replay"), frames)
+    write_replay(os.path.join(d, "a.replay.gz"), frames, compress=True)
+    expected = {"controlled steps": 3, "mating share": 1 / 3, "captures / 1200": 400, "captures / 1000 foraging": 500,
+                "matings / 1200": 400, "reproductive / 1200": 400, "tail only (mating)": 1.0,
+                "battery in view (mating)": 1.0, "mean energy": 380.0, "E >= 450": 0.5}
+    for name in ("a.replay", "a.replay.gz"):
+        got = budget.budget(os.path.join(d, name))
+        check(all(close(got[k], v, 1e-9) for k, v in expected.items()), "time budget of %s: %r" % (name, got))
+    with open(os.path.join(d, "a.replay"), "rb") as f:
+        whole = f.read()
+    with open(os.path.join(d, "short.replay"), "wb") as f:
+        f.write(whole[:len(whole) - 1215 * 4 - 10])
+    with open(os.path.join(d, "other.txt"), "w") as f:
+        f.write("hello\n")
+    for bad in ("short.replay", "other.txt", "missing.replay"):
+        err = io.StringIO()
+        with redirect_stderr(err), redirect_stdout(io.StringIO()):
+            code = budget.main([os.path.join(d, bad)])
+        check(code == 2 and len(err.getvalue().strip().splitlines()) == 1,
+              "bad replay %s: %r %r" % (bad, code, err.getvalue()))
+    out = io.StringIO()
+    with redirect_stdout(out):
+        budget.main([os.path.join(d, "a.replay"), os.path.join(d, "a.replay.gz")])
+    check("| mean of 2 | 6 | 0.333 ± 0.000 | 400.0 ± 0.0 |" in out.getvalue(), "the mean row: " + out.getvalue())
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))
