@@ -160,7 +160,8 @@ class BatteryField {
     for (int& c : captures_out) c = 0;
     const double reach = config_.capture_distance * config_.capture_distance;
     const bool windowed = config_.capture_half_angle < std::numbers::pi;
-    const double cos_window = embevo::DefaultMath::cos(config_.capture_half_angle);
+    // Only a window narrower than all around needs its cosine (one libm call per step saved otherwise).
+    const double cos_window = windowed ? embevo::DefaultMath::cos(config_.capture_half_angle) : -1.0;
     int total = 0;
     for (const int i : order) {
       assert(i >= 0 && static_cast<std::size_t>(i) < robots.size());
