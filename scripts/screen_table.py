@@ -132,48 +132,40 @@ def rule_moves(base, variant):
     return candidate, moves
 
 
-def compact_table(lines, base_name):
-    """One row per variant from the per-scheme lines of main(); see --compact."""
-    by_variant = {}
-    for line in lines:
-        by_variant.setdefault(line[0], {})[line[1]] = line
-    if base_name not in by_variant:
+def compact_table(summaries, base_name):
+    """One markdown row per variant (see --compact). `summaries`: {variant: {"D": text, "schemes": {scheme:
+    {"sustainable": text, "tau": text, "repro 100", "batteries 100", "batteries 150": (mean, se)}}}}, as main()
+    computes them; the rule's test uses the unrounded means and standard errors."""
+    if base_name not in summaries:
         sys.exit(f"screen_table.py: --compact {base_name}: no variant of that name")
 
-    def at100(rows):
-        out = {}
-        for scheme, line in rows.items():
-            for quantity, column in (("repro", "repro 100"), ("batteries", "batteries 100")):
-                text = line[HEADER_INDEX[column]]
-                if "±" in text:
-                    m, se = (float(x) for x in text.split("±"))
-                    out[(scheme, quantity)] = (m, se)
-        return out
+    def at100(schemes):
+        return {(scheme, quantity): numbers[f"{quantity} 100"] for scheme, numbers in schemes.items()
+                for quantity in ("repro", "batteries") if None not in numbers[f"{quantity} 100"]}
 
-    base = at100(by_variant[base_name])
+    base = at100(summaries[base_name]["schemes"])
     table = []
-    for name, rows in by_variant.items():
-        if set(rows) != {"embodied", "centralized"}:
+    for name, summary in summaries.items():
+        schemes = summary["schemes"]
+        if set(schemes) != {"embodied", "centralized"}:
             continue
-        candidate, moves = rule_moves(base, at100(rows))
-        ee, c = rows["embodied"], rows["centralized"]
+        candidate, moves = rule_moves(base, at100(schemes))
+        ee, c = schemes["embodied"], schemes["centralized"]
 
-        def pair(column):
-            i = HEADER_INDEX[column]
-            return f"{ee[i]} / {c[i]}"
-        d = ee[HEADER_INDEX["D"]]
+        def pair(key, digits=2):
+            if key in ("sustainable", "tau"):
+                return f"{ee[key]} / {c[key]}"
+            return f"{fmt(*ee[key], digits=digits)} / {fmt(*c[key], digits=digits)}"
         moved = ", ".join(f"{SCHEME_LABELS[s]} {q} {z:+.1f}" for s, q, z in moves) or "-"
+        d = summary["D"]
         table.append((float(d) if d != "-" else math.inf, name, [
-            name, d, pair("sustainable"), pair("repro 100"), pair("batteries 100"), pair("batteries 150"),
-            pair("tau median 150"), moved, "yes" if candidate else "no"]))
+            name, d, pair("sustainable"), pair("repro 100"), pair("batteries 100", 1), pair("batteries 150", 1),
+            pair("tau"), moved, "yes" if candidate else "no"]))
     print("| variant | D | sustainable EE / C | repro. matings 100, EE / C | batteries 100, EE / C | "
-          "batteries 150, EE / C | τ median 150, EE / C | beyond 2 SE of " + base_name + " | candidate |")
+          "batteries 150, EE / C | τ median, last G, EE / C | beyond 2 SE of " + base_name + " | candidate |")
     print("|" + "---|" * 9)
     for _, _, row in sorted(table, key=lambda t: (t[0], t[1])):
         print("| " + " | ".join(row) + " |")
-
-
-HEADER_INDEX = {}
 
 
 def main(argv):
@@ -210,11 +202,11 @@ def main(argv):
     for g in generations:
         header += [f"repro {g}", f"matings {g}", f"batteries {g}"]
     header += [f"tau median {generations[-1]}", "D", "oracle captures", "oracle matings"]
-    HEADER_INDEX.update({column: i for i, column in enumerate(header)})
     if compact is not None and not {100, 150} <= set(generations):
         sys.exit("screen_table.py: --compact needs generations 100 and 150 among --generations")
     targets = {"embodied": 5.0, "centralized": 10.0}
     lines = []
+    summaries = {}
     for name, folder in variants:
         try:
             rows = read_rows(f"{folder}/generations.csv")
@@ -222,6 +214,7 @@ def main(argv):
             sys.exit(f"screen_table.py: {folder}/generations.csv: {e.strerror}")
         terms = []
         variant_lines = []
+        schemes = {}
         for selection in sorted({r["selection"] for r in rows}):
             repro = per_run_series(rows, selection, "reproductive_matings_mean")
             matings = per_run_series(rows, selection, "matings_mean")
@@ -236,6 +229,9 @@ def main(argv):
             t = tau_median(tau, generations[-1])
             line += ["-" if t is None else f"{t:.4f}"]
             variant_lines.append(line)
+            schemes[selection] = {"sustainable": line[3], "tau": line[-1]}
+            schemes[selection].update({f"{label} {g}": window_stats(series, g) for g in generations
+                                       for label, series in (("repro", repro), ("batteries", batteries))})
             if selection in targets and 100 in generations and 150 in generations:
                 sustainable = first_at_least(curve, 0.5) or max(curve)
                 r100 = window_stats(repro, 100)[0]
@@ -257,8 +253,9 @@ def main(argv):
                         oracle[1] = f"{c['matings_per_lifetime']:.1f}"
         for line in variant_lines:
             lines.append(line + [d] + oracle)
+        summaries[name] = {"D": d, "schemes": schemes}
     if compact is not None:
-        compact_table(lines, compact)
+        compact_table(summaries, compact)
     elif markdown:
         print("| " + " | ".join(header) + " |")
         print("|" + "---|" * len(header))
