@@ -17,6 +17,7 @@
 
 #include <embevo/math/backend.hpp>
 
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -59,6 +60,29 @@ inline constexpr double kStraightTurn = 1e-9;
 
 }  // namespace detail
 
+// The most levels the collision search's bisection may take (ArenaConfig::contact_bisection_iterations).
+inline constexpr int kMaxBisectionLevels = 64;
+
+// The bisection of motion.hpp's collision search tracks the chord direction at its probes without trigonometry:
+// each level's midpoint direction is the sum of its ends' times 0.5 / cos(span / 2), where span, the angle
+// between the ends, halves at every level and its cosine follows the half-angle formula
+// cos(span / 2) = sqrt((1 + cos span) / 2) from the first span's. The factors therefore depend on that first
+// cosine alone: for a search over a whole step (first span: the step's half turn) they are computed here once per
+// action, which takes a square root and a division per level off the search's critical path.
+struct BisectionScales {
+  std::array<double, kMaxBisectionLevels> scale;
+
+  // First span 0 (a straight move): sqrt((1 + 1) / 2) = 1 exactly, so 0.5 at every level.
+  BisectionScales() noexcept { scale.fill(0.5); }
+  explicit BisectionScales(double cos_first_span) noexcept {
+    double cos_span = cos_first_span;
+    for (double& s : scale) {
+      cos_span = std::sqrt(0.5 * (1.0 + cos_span));
+      s = 0.5 / cos_span;
+    }
+  }
+};
+
 // What one command does in one step whatever the pose: the arc's length and turn, and the cosine and sine of
 // half the turn (the chord's direction relative to the start heading at the step's end). A robot's actions are
 // a small set, so the world computes these once per action instead of once per step.
@@ -69,6 +93,7 @@ struct CommandArc {
   bool straight = true;         // |omega dt| < kStraightTurn: chord length v t
   double cos_half_turn = 1.0;   // cos(turn / 2)
   double sin_half_turn = 0.0;   // sin(turn / 2)
+  BisectionScales bisection{};  // from cos_half_turn: the collision search over the whole step
 
   CommandArc() = default;
   CommandArc(WheelCommand command, double wheel_base_m, double dt_s) noexcept {
@@ -82,6 +107,7 @@ struct CommandArc {
     const auto sc = embevo::DefaultMath::sincos(0.5 * turn);
     cos_half_turn = sc.cos;
     sin_half_turn = sc.sin;
+    bisection = BisectionScales(cos_half_turn);
   }
 
   // A straight move of `distance_m` along the start heading, whatever the wheels (the slide of motion.hpp).

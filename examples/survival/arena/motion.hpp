@@ -74,7 +74,7 @@ inline void validate(const ArenaConfig& arena, const RobotGeometry& geometry) {
   if (!positive(arena.step_seconds)) throw std::invalid_argument("ArenaConfig::step_seconds must be a positive duration (s)");
   if (!(arena.contact_tolerance >= 0.0 && arena.contact_tolerance <= 1e-6))
     throw std::invalid_argument("ArenaConfig::contact_tolerance must be in [0, 1e-6] m");
-  if (arena.contact_bisection_iterations < 1 || arena.contact_bisection_iterations > 64)
+  if (arena.contact_bisection_iterations < 1 || arena.contact_bisection_iterations > kMaxBisectionLevels)
     throw std::invalid_argument("ArenaConfig::contact_bisection_iterations must be in [1, 64]");
   if (arena.contacts != ContactModel::stop && arena.contacts != ContactModel::slide)
     throw std::invalid_argument("ArenaConfig::contacts must be ContactModel::stop or ::slide");
@@ -218,9 +218,12 @@ struct Sweep {
 };
 
 // The largest fraction f of `arc` whose path [0, f] is free of every blocker, within 2^-iterations of the step,
-// and its position (see move_robot). `cos_end`, `sin_end`: cosine and sine of arc.half_turn_at(1).
-inline Sweep sweep(const StepArc& arc, double cos_end, double sin_end, std::span<const PathBlocker> active,
+// and its position (see move_robot). `command`: the CommandArc `arc` was built from (its half turn's cosine and
+// sine, and its bisection factors).
+inline Sweep sweep(const StepArc& arc, const CommandArc& command, std::span<const PathBlocker> active,
                    const ArenaConfig& arena) noexcept {
+  const double cos_end = command.cos_half_turn;
+  const double sin_end = command.sin_half_turn;
   for ([[maybe_unused]] const auto& b : active) assert(clear_of(b, arc.start().position, b.graze_limit));
   if (active.empty()) return {1.0, arc.position_at(1.0, cos_end, sin_end), 1.0};
 
@@ -257,6 +260,8 @@ inline Sweep sweep(const StepArc& arc, double cos_end, double sin_end, std::span
   // probe and no dependence on the outcomes. A step turning more than pi falls back to a sine and cosine.
   const bool bisect_directions = std::abs(arc.turn()) <= std::numbers::pi;
   double cos_span = cos_hi;  // the ends are f = 0 (direction (1, 0)) and f = hi
+  // From hi = 1 the first span is the command's half turn, whose factors the command holds (kinematics.hpp).
+  const double* const scales = hi == 1.0 ? command.bisection.scale.data() : nullptr;
   double lo = 0.0;
   double cos_lo = 1.0;
   double sin_lo = 0.0;
@@ -265,8 +270,13 @@ inline Sweep sweep(const StepArc& arc, double cos_end, double sin_end, std::span
     double c = 0.0;
     double s = 0.0;
     if (bisect_directions) {
-      cos_span = std::sqrt(0.5 * (1.0 + cos_span));  // cos(span / 2), the next level's span cosine
-      const double scale = 0.5 / cos_span;
+      double scale = 0.0;
+      if (scales != nullptr) {
+        scale = scales[k];
+      } else {
+        cos_span = std::sqrt(0.5 * (1.0 + cos_span));  // cos(span / 2), the next level's span cosine
+        scale = 0.5 / cos_span;
+      }
       c = (cos_lo + cos_hi) * scale;
       s = (sin_lo + sin_hi) * scale;
     } else {
@@ -324,8 +334,9 @@ inline Vec2 slide(std::span<const Pose> poses, std::size_t index, Vec2 from, Vec
   if (!(length > 1e-12)) return from;
   Blockers blockers;
   collect_blockers(poses, index, from, length, geometry, arena, blockers);
-  const StepArc straight(Pose{from, 0.0}, rest * (1.0 / length), CommandArc::straight_line(length));
-  return sweep(straight, 1.0, 0.0, blockers.active(), arena).position;
+  const CommandArc command = CommandArc::straight_line(length);
+  const StepArc straight(Pose{from, 0.0}, rest * (1.0 / length), command);
+  return sweep(straight, command, blockers.active(), arena).position;
 }
 
 }  // namespace detail
@@ -350,7 +361,7 @@ inline double move_robot(std::span<Pose> poses, std::size_t index, const Command
   detail::Blockers blockers;
   detail::collect_blockers(poses, index, arc.start().position, std::abs(arc.distance()), geometry, arena, blockers);
   const detail::Sweep first =
-      detail::sweep(arc, command_arc.cos_half_turn, command_arc.sin_half_turn, blockers.active(), arena);
+      detail::sweep(arc, command_arc, blockers.active(), arena);
   if (first.fraction == 1.0) {
     poses[index] = {first.position, arc.heading_at(1.0)};
     return 1.0;

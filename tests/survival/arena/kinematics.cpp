@@ -247,3 +247,30 @@ TEST_CASE("CommandArc holds a command's arc whatever the pose, and StepArc built
     }
   }
 }
+
+TEST_CASE("BisectionScales: level k's factor is 0.5 / cos(theta / 2^(k+1)) for a first span theta") {
+  // Hand-computed: theta = pi/2 gives cos(pi/4) = sqrt(1/2) at level 0, so 0.5 / sqrt(1/2) = sqrt(2) / 2.
+  const survival::BisectionScales right_angle(std::cos(kPi / 2));
+  CHECK(right_angle.scale[0] == Approx(std::sqrt(2.0) / 2.0).epsilon(1e-15));
+  // cos(pi/8) = sqrt(2 + sqrt 2) / 2 at level 1.
+  CHECK(right_angle.scale[1] == Approx(1.0 / std::sqrt(2.0 + std::sqrt(2.0))).epsilon(1e-15));
+  // Every level against the closed form, for first spans among them the half turn of (167, 250) on 0.12 m.
+  for (const double theta : {kPi / 2, 0.166 / 2, 0.5, 2.0}) {
+    const survival::BisectionScales scales(std::cos(theta));
+    for (int k = 0; k < survival::kMaxBisectionLevels; ++k) {
+      CHECK(scales.scale[static_cast<std::size_t>(k)] ==
+            Approx(0.5 / std::cos(theta / std::ldexp(1.0, k + 1))).epsilon(1e-13));
+    }
+  }
+  // A straight move (first span 0): 0.5 at every level, exactly, as the half-angle recurrence gives from 1.
+  const survival::BisectionScales straight;
+  const survival::BisectionScales from_one(1.0);
+  for (std::size_t k = 0; k < straight.scale.size(); ++k) {
+    CHECK(straight.scale[k] == 0.5);
+    CHECK(from_one.scale[k] == 0.5);
+  }
+  // A CommandArc holds the factors of its half turn; the straight line's are the straight move's.
+  const survival::CommandArc arc({167, 250}, kWheelBase, kStep);
+  CHECK(arc.bisection.scale == survival::BisectionScales(arc.cos_half_turn).scale);
+  CHECK(survival::CommandArc::straight_line(0.05).bisection.scale == straight.scale);
+}
