@@ -64,11 +64,22 @@ inline constexpr double kStraightTurn = 1e-9;
 inline constexpr int kMaxBisectionLevels = 64;
 
 // The bisection of motion.hpp's collision search tracks the chord direction at its probes without trigonometry:
-// each level's midpoint direction is the sum of its ends' times 0.5 / cos(span / 2), where span, the angle
-// between the ends, halves at every level and its cosine follows the half-angle formula
-// cos(span / 2) = sqrt((1 + cos span) / 2) from the first span's. The factors therefore depend on that first
-// cosine alone: for a search over a whole step (first span: the step's half turn) they are computed here once per
-// action, which takes a square root and a division per level off the search's critical path.
+// an interval's midpoint direction is the sum of its ends' times 0.5 / cos(span / 2), span the angle between the
+// ends, and the halves' span cosine follows the half-angle formula cos(span / 2) = sqrt((1 + cos span) / 2).
+struct BisectionLevel {
+  double cos_span;  // cos(span / 2): the span cosine of the two halves
+  double scale;     // 0.5 / cos(span / 2): the midpoint direction is the ends' sum times this
+};
+
+// One level down from an interval whose span has cosine `cos_span`.
+[[nodiscard]] inline BisectionLevel next_bisection_level(double cos_span) noexcept {
+  const double half = std::sqrt(0.5 * (1.0 + cos_span));
+  return {half, 0.5 / half};
+}
+
+// The factors of every level therefore depend on the first span's cosine alone: for a search over a whole step
+// (first span: the step's half turn) they are computed here once per action, which takes a square root and a
+// division per level off the search's critical path.
 struct BisectionScales {
   std::array<double, kMaxBisectionLevels> scale;
 
@@ -77,8 +88,9 @@ struct BisectionScales {
   explicit BisectionScales(double cos_first_span) noexcept {
     double cos_span = cos_first_span;
     for (double& s : scale) {
-      cos_span = std::sqrt(0.5 * (1.0 + cos_span));
-      s = 0.5 / cos_span;
+      const BisectionLevel level = next_bisection_level(cos_span);
+      cos_span = level.cos_span;
+      s = level.scale;
     }
   }
 };

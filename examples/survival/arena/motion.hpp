@@ -274,8 +274,9 @@ inline Sweep sweep(const StepArc& arc, const CommandArc& command, std::span<cons
       if (scales != nullptr) {
         scale = scales[k];
       } else {
-        cos_span = std::sqrt(0.5 * (1.0 + cos_span));  // cos(span / 2), the next level's span cosine
-        scale = 0.5 / cos_span;
+        const BisectionLevel level = next_bisection_level(cos_span);
+        cos_span = level.cos_span;
+        scale = level.scale;
       }
       c = (cos_lo + cos_hi) * scale;
       s = (sin_lo + sin_hi) * scale;
