@@ -379,7 +379,8 @@ inline double move_robot(std::span<Pose> poses, std::size_t index, const Command
   return first.fraction;
 }
 
-// The same from the command: computes its CommandArc and the heading's cosine and sine.
+// The same from the command: computes its CommandArc (with its 64 bisection factors, a square root and a division
+// each) and the heading's cosine and sine. A loop over steps should build each action's CommandArc once.
 inline double move_robot(std::span<Pose> poses, std::size_t index, WheelCommand command,
                          const RobotGeometry& geometry, const ArenaConfig& arena) noexcept {
   assert(index < poses.size());
