@@ -24,8 +24,11 @@
 #   agents   5, 10, 20, 40, 80 virtual agents per robot
 #   tilings  3 (the build/ program), 8, 16: kTilings is a compile-time constant of the program, so these are
 #            built from a copy of the sources with only that constant changed (build-scaling/tilings-N/)
-#   beyond   robots 32 (64 packs, arena grown as above) and packs 64, 128: a copy with kMaxRobots,
-#            kMaxMatingRobots = 32 and kMaxBatteries = 128 (build-scaling/limits/)
+#   beyond   robots 32 (64 packs, arena grown as above) and packs 64, 96: a copy with kMaxRobots,
+#            kMaxMatingRobots = 32 and kMaxBatteries = 128 (build-scaling/limits/). 128 packs no longer pass
+#            arena.batteries' check in the 2.5 m arena (every relocated pack must find room: the discs that the
+#            robots and the other packs exclude may cover at most half of the area, and 128 packs cover 3.0 of
+#            5.9 m^2); 96 do
 #   occlusion  robots 4 and 16 as on the robots axis, with vision.occlusion on (off in the paper's preset)
 # The repository's code is never modified; the copies live under build-scaling/. Results: out/scaling/table.md
 # (the markdown table), out/scaling/breakdown.md (the step's phases for the largest points), out/scaling/points.csv
@@ -122,7 +125,9 @@ measure() {
     rm -rf "$dir"
     nice -n 10 valgrind --tool=callgrind --collect-atstart=yes --callgrind-out-file="$cg" \
       "$program" --config "$cfg" --runs 1 --generations "$generations" --threads 1 --save-every 0 --quiet \
-      --out "$dir" 2>"$out/runs/$id.$kind.valgrind.log" >/dev/null
+      --out "$dir" 2>"$out/runs/$id.$kind.valgrind.log" >/dev/null ||
+      { echo "scaling.sh: $id ($kind) failed: $(grep -v '^==' "$out/runs/$id.$kind.valgrind.log" | tail -1)" >&2
+        exit 1; }
     ir+=("$(total_ir "$cg")")
     steps+=("$(agent_steps "$dir")")
   done
@@ -132,7 +137,8 @@ measure() {
     for i in 1 2 3; do
       rm -rf "$dir"
       taskset -c 1 "$program" --config "$cfg" --runs 1 --generations 10 --threads 1 --save-every 0 \
-        --quiet --out "$dir" >/dev/null 2>&1
+        --quiet --out "$dir" >/dev/null 2>"$out/runs/$id.wall.log" ||
+        { echo "scaling.sh: $id (timed run) failed: $(tail -1 "$out/runs/$id.wall.log")" >&2; exit 1; }
       t=$("$python" -c 'import json,sys; s=json.load(open(sys.argv[1])); print(1e9/s["agent_steps_per_second"])' \
         "$dir/summary.json")
       best=$("$python" -c "print(min(float('$t'), float('${best:-inf}')))")
@@ -171,7 +177,7 @@ for axis in "${axes[@]}"; do
           examples/survival/arena/batteries.hpp "kMaxBatteries = 32;" "kMaxBatteries = 128;")
         measure beyond robots32 "$program" 32 64 "$(side_for 32)" 20 3
         measure beyond packs64 "$program" 4 64 2.5 20 3
-        measure beyond packs128 "$program" 4 128 2.5 20 3
+        measure beyond packs96 "$program" 4 96 2.5 20 3
         measure beyond default "$program" 4 8 2.5 20 3
       fi ;;
   esac
@@ -234,7 +240,7 @@ def inclusive(path):
             if key in fields[2]:
                 out[name] += int(fields[0].replace(",", ""))
     return out
-chosen = [k for k in ["robots_4", "robots_16", "beyond_robots32", "packs_32", "beyond_packs128", "agents_80",
+chosen = [k for k in ["robots_4", "robots_16", "beyond_robots32", "packs_32", "beyond_packs96", "agents_80",
                       "tilings_16", "occlusion_4", "occlusion_16"] if k in rows]
 table = {}
 for k in chosen:

@@ -118,7 +118,9 @@ template <RandomEngine64 G>
   const int n_elite = elite_count(config.elite_fraction, n);
   std::vector<Genotype> next;
   next.reserve(population.size());
-  for (const int index : select_elites(fitness, n_elite, rng)) next.push_back(population[static_cast<std::size_t>(index)]);
+  for (const int index : select_elites(fitness, n_elite, rng)) {
+    next.push_back(population[static_cast<std::size_t>(index)]);
+  }
 
   // 2. Tournaments for the rest.
   std::vector<int> pool(population.size());

@@ -60,7 +60,8 @@ enum class SelectionScheme {
 [[nodiscard]] inline SelectionScheme selection_scheme_from_name(std::string_view text) {
   if (text == selection_scheme_name(SelectionScheme::embodied)) return SelectionScheme::embodied;
   if (text == selection_scheme_name(SelectionScheme::centralized)) return SelectionScheme::centralized;
-  throw std::invalid_argument("unknown selection scheme \"" + std::string(text) + "\" (expected embodied or centralized)");
+  throw std::invalid_argument("unknown selection scheme \"" + std::string(text) +
+                              "\" (expected embodied or centralized)");
 }
 
 // GenOps() of Algorithm 1 line 14 (Section 3.5): one-point crossover, then per-gene Gaussian mutation.

@@ -385,7 +385,9 @@ class EmbodiedEvolution {
   [[nodiscard]] bool alive(int r, int n) const noexcept { return alive_[flat(r, n)] != 0; }
   // Robot r's agent n's reproductive matings in its current generation so far (matings for which ReprodCond()
   // held, Algorithm 1 line 13); reset when the robot starts a new generation.
-  [[nodiscard]] int reproductive_matings(int r, int n) const noexcept { return stats_[flat(r, n)].reproductive_matings; }
+  [[nodiscard]] int reproductive_matings(int r, int n) const noexcept {
+    return stats_[flat(r, n)].reproductive_matings;
+  }
   // The time-sharing round i (Algorithm 1 line 8) of robot r's current or, while idle, last time-sharing.
   [[nodiscard]] int round(int r) const noexcept { return robot(r).round; }
 

@@ -29,6 +29,8 @@ inline constexpr std::uint64_t global_index = std::uint64_t{1} << 32;
   return derive_seed(seed, static_cast<std::uint64_t>(r));
 }
 // The global engine's seed under the scheduler's seed: derive_seed(seed, global_index).
-[[nodiscard]] constexpr std::uint64_t global_seed(std::uint64_t seed) noexcept { return derive_seed(seed, global_index); }
+[[nodiscard]] constexpr std::uint64_t global_seed(std::uint64_t seed) noexcept {
+  return derive_seed(seed, global_index);
+}
 
 }  // namespace embevo::evolution_streams

@@ -425,7 +425,8 @@ struct Reduced {
                    z * (0x1.999999999999ap-3 +
                         z * (-0x1.2492492492492p-3 +
                              z * (0x1.c71c71c71c71cp-4 +
-                                  z * (-0x1.745d1745d1746p-4 + z * (0x1.3b13b13b13b14p-4 - z * 0x1.1111111111111p-4)))));
+                                  z * (-0x1.745d1745d1746p-4 +
+                                       z * (0x1.3b13b13b13b14p-4 - z * 0x1.1111111111111p-4)))));
   const int octant = (x_negative ? 2 : 0) + (swapped ? 1 : 0);
   // Octant 0: atan c + atan u; 1: pi/2 - atan c - atan u; 2: pi - atan c - atan u; 3: pi/2 + atan c + atan u.
   const Pair base = kAtanTable[octant * 17 + k];
@@ -540,7 +541,8 @@ struct Reduced {
   // The nearest double to sqrt(m): of y - ulp, y, y + ulp, the one whose square is closest to m (exact residuals).
   double best = y;
   double best_residual = __builtin_inf();
-  const double candidates[3] = {detail::from_bits(detail::bits_of(y) - 1), y, detail::from_bits(detail::bits_of(y) + 1)};
+  const double candidates[3] = {detail::from_bits(detail::bits_of(y) - 1), y,
+                                detail::from_bits(detail::bits_of(y) + 1)};
   for (const double candidate : candidates) {
     double p = 0.0;
     double e = 0.0;

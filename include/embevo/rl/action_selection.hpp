@@ -125,7 +125,8 @@ template <int N, RandomEngine64 G>
 // The distribution greedy_action samples: 1/count on each of the `count` allowed maxima, 0 elsewhere.
 template <int N>
   requires(N > 0)
-[[nodiscard]] ActionValues<N> greedy_probabilities(const ActionValues<N>& q, ActionMask allowed = all_actions) noexcept {
+[[nodiscard]] ActionValues<N> greedy_probabilities(const ActionValues<N>& q,
+                                                   ActionMask allowed = all_actions) noexcept {
   assert(detail::all_finite(q) && "greedy_probabilities: non-finite Q-value");
   assert(existing_actions<N>(allowed) != 0 && "greedy_probabilities: no action allowed");
   int best_index = -1;
@@ -181,7 +182,8 @@ struct GreedyPolicy {
   // The distribution select samples (uniform over the allowed maxima).
   template <int N>
     requires(N > 0)
-  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q, ActionMask allowed = all_actions) const noexcept {
+  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q,
+                                              ActionMask allowed = all_actions) const noexcept {
     return greedy_probabilities(q, allowed);
   }
 };
@@ -274,7 +276,8 @@ class BasicBoltzmannPolicy {
   // The distribution select samples: softmax_probabilities<Math>(q, tau, greedy_threshold, allowed).
   template <int N>
     requires(N > 0)
-  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q, ActionMask allowed = all_actions) const noexcept {
+  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q,
+                                              ActionMask allowed = all_actions) const noexcept {
     return softmax_probabilities<Math>(q, tau_, greedy_threshold_, allowed);
   }
 
@@ -345,7 +348,8 @@ class EpsilonGreedyPolicy {
   // The distribution select samples: ε / |allowed| on every allowed action, plus (1 − ε) greedy_probabilities.
   template <int N>
     requires(N > 0)
-  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q, ActionMask allowed = all_actions) const noexcept {
+  [[nodiscard]] ActionValues<N> probabilities(const ActionValues<N>& q,
+                                              ActionMask allowed = all_actions) const noexcept {
     const ActionMask existing = existing_actions<N>(allowed);
     assert(existing != 0 && "EpsilonGreedyPolicy::probabilities: no action allowed");
     const double uniform = epsilon_ / static_cast<double>(std::popcount(existing));

@@ -91,11 +91,11 @@ class SarsaLambda {
         theta_(Matrix::Zero(num_features_, NumActions)),
         trace_(Matrix::Zero(kind == TraceKind::replacing_with_clearing ? 0 : num_features_, NumActions)),
         active_(static_cast<std::size_t>(num_features_), TraceEntry{}),
-        slot_(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0),
+        slot_(clearing_list_size(kind, num_features_)),
         position_(static_cast<std::size_t>(num_features_), -1),
-        values_{std::vector<double>(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0),
-                std::vector<double>(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0)},
-        dropped_(kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(num_features_) : 0),
+        values_{std::vector<double>(clearing_list_size(kind, num_features_)),
+                std::vector<double>(clearing_list_size(kind, num_features_))},
+        dropped_(clearing_list_size(kind, num_features_)),
         kind_(kind),
         policy_(std::move(policy)) {
     if (kind != TraceKind::replacing_with_clearing && kind != TraceKind::replacing &&
@@ -423,6 +423,11 @@ class SarsaLambda {
   static int checked_num_features(int n) {
     if (n <= 0) throw std::invalid_argument("SarsaLambda: num_features must be > 0");
     return n;
+  }
+
+  // The size of the buffers only replacing traces with clearing use: n_t for that kind, 0 for the others.
+  static std::size_t clearing_list_size(TraceKind kind, int n) noexcept {
+    return kind == TraceKind::replacing_with_clearing ? static_cast<std::size_t>(n) : 0;
   }
 
   static void check_unit_interval(double value, const char* message) {
