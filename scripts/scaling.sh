@@ -225,8 +225,7 @@ import csv, os, subprocess, sys
 points, cgdir = sys.argv[1], sys.argv[2]
 rows = {f"{r['axis']}_{r['label']}": r for r in csv.DictReader(open(points))}
 parts = [("sense (camera)", "perceive_from<"), ("learn", "SurvivalWorld::learn("),
-         ("decide", "SurvivalWorld::decide("), ("move", "move_robot("), ("events", "Arena::resolve_events()"),
-         ("whole world step", "::run_step()"),
+         ("decide", "SurvivalWorld::decide("), ("move", "move_robot("), ("whole world step", "::run_step()"),
          ("new lifetimes (Θ reset; not in the step, see below)", "SurvivalWorld::begin_lifetime(")]
 def inclusive(path):
     text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", path],
@@ -257,8 +256,9 @@ print("| instructions per agent-step | " + " | ".join(chosen) + " |")
 print("|---|" + "---|" * len(chosen))
 for name, _ in parts[:-1]:
     print(f"| {name} | " + " | ".join(f"{table[k][name]:,.0f}" for k in chosen) + " |")
-    if name == "events":
-        print("| rest of the step (scheduler, Algorithm 1) | " + " | ".join(
+    if name == "move":
+        # The events (captures, matings) are inlined into run_step with the scheduler: one row for both.
+        print("| rest of the step (events: captures, matings; scheduler, Algorithm 1) | " + " | ".join(
             f"{table[k]['whole world step'] - sum(table[k][n] for n, _ in parts[:-2]):,.0f}" for k in chosen) + " |")
 name = parts[-1][0]
 print(f"| {name} | " + " | ".join(f"{table[k][name]:,.0f}" for k in chosen) + " |")
