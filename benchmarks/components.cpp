@@ -74,7 +74,8 @@ std::vector<State> random_states(const ModuleShape& m, double special_fraction, 
     if (embevo::bernoulli(rng, special_fraction)) {
       s = State::special_state(embevo::uniform_int(rng, 0, m.specials - 1));
     } else {
-      s = State::continuous({embevo::uniform01(rng), embevo::uniform01(rng)}, embevo::uniform_int(rng, 0, m.selectors - 1));
+      s = State::continuous({embevo::uniform01(rng), embevo::uniform01(rng)},
+                            embevo::uniform_int(rng, 0, m.selectors - 1));
     }
   }
   return states;

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   }
   const int block = episodes >= 100 ? 20 : 1;
   const auto coder = mountain_car::make_coder();
-  std::printf("Mountain Car, Sarsa(lambda = 0.9), 10 tilings of 10 x 10, replacing traces with clearing, alpha = 0.5\n");
+  std::printf("Mountain Car, Sarsa(lambda = 0.9), 10 tilings of 10 x 10, replacing traces with clearing, "
+              "alpha = 0.5\n");
   std::printf("mean steps per episode over %d seeds, by blocks of %d episodes\n", seeds, block);
   for (const double cutoff : cutoffs) {
     std::vector<double> mean(static_cast<std::size_t>(episodes), 0.0);

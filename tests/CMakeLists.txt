@@ -138,3 +138,8 @@ endif()
 # (scripts/check_links.cmake: CMake alone, no other tool).
 add_test(NAME docs_links
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/scripts/check_links.cmake)
+
+# Every line of the C++ sources (include/, examples/, tests/, benchmarks/) is at most 120 columns, a UTF-8 character
+# counting as one (scripts/check_line_length.cmake: CMake alone, no other tool).
+add_test(NAME source_line_length
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/scripts/check_line_length.cmake)

@@ -49,8 +49,8 @@ std::vector<Population> load_populations(const std::filesystem::path& dir, const
     }
   }
   if (error) {
-    throw survival::InputError(survival::printable(dir.string(), 300) + ": expected a readable folder, cannot list it (" +
-                               error.message() + ")");
+    throw survival::InputError(survival::printable(dir.string(), 300) +
+                               ": expected a readable folder, cannot list it (" + error.message() + ")");
   }
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
@@ -200,7 +200,10 @@ int main(int argc, char** argv) {
     std::error_code error;
     state.started = true;
     if (std::filesystem::create_directory(dir, error)) survival::sync_folder(out);
-    if (error) throw survival::OutputError(survival::printable(dir.string(), 300) + ": cannot create the folder (" + error.message() + ")");
+    if (error) {
+      throw survival::OutputError(survival::printable(dir.string(), 300) + ": cannot create the folder (" +
+                                  error.message() + ")");
+    }
     survival::remove_stale_temporaries(dir);
     survival::write_file_atomically(dir / "fig5_selection_policy.csv", fig5);
     survival::write_file_atomically(dir / "fig6_foraging_potential.csv", fig6);

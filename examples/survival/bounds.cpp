@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
 
     // tallies[controller][lifetime] = per robot
     std::vector<std::vector<std::vector<survival::bounds::RobotTally>>> tallies(
-        controllers.size(), std::vector<std::vector<survival::bounds::RobotTally>>(static_cast<std::size_t>(lifetimes)));
+        controllers.size(),
+        std::vector<std::vector<survival::bounds::RobotTally>>(static_cast<std::size_t>(lifetimes)));
     const std::size_t jobs = controllers.size() * static_cast<std::size_t>(lifetimes);
     std::atomic<std::size_t> next{0};
     std::mutex lock;
@@ -89,7 +90,9 @@ int main(int argc, char** argv) {
     summary["steps"] = steps;
     summary["master_seed"] = config.run.seed;
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-    if (!cli.quiet()) std::printf("%-22s %10s %10s %10s %10s\n", "controller", "captures", "matings", "alive", "blocked");
+    if (!cli.quiet()) {
+      std::printf("%-22s %10s %10s %10s %10s\n", "controller", "captures", "matings", "alive", "blocked");
+    }
     for (std::size_t c = 0; c < controllers.size(); ++c) {
       double captures = 0, captures2 = 0, matings = 0, alive = 0, blocked = 0, moves = 0;
       double n = 0;

@@ -74,7 +74,8 @@ int main() {
          "no output folder or file is created:\n\n";
   doc += "```\n"
          "$ survival --config my.json\n"
-         "survival: error: my.json: vision.fov: unknown key, expected one of the keys in vision (angle_noise_sd_deg, ...)\n"
+         "survival: error: my.json: vision.fov: unknown key, expected one of the keys in vision "
+         "(angle_noise_sd_deg, ...)\n"
          "survival: error: my.json: evolution.initial_energy: expected at most evolution.max_energy (500), got 600\n"
          "$ survival --runs --generations 1\n"
          "survival: error: --runs: expected an integer in [1, 10000], got the option \"--generations\" (its value is "

@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
             genotypes.push_back(file.genotypes[static_cast<std::size_t>(r * per_robot + k % per_robot)]);
           }
           survival::SurvivalWorld world(config, layout, survival::lifetime_seed(config.run.seed, k));
-          Bins b{std::vector<double>(static_cast<std::size_t>(bins)), std::vector<double>(static_cast<std::size_t>(bins)),
+          Bins b{std::vector<double>(static_cast<std::size_t>(bins)),
+                 std::vector<double>(static_cast<std::size_t>(bins)),
                  std::vector<double>(static_cast<std::size_t>(bins))};
           embevo::evaluate_lifetime(world, std::span<const embevo::Genotype>(genotypes),
                                     {steps, config.evolution.initial_energy, config.evolution.max_energy},

@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
                    {"full_range_deg", config.vision.full_range_half_angle * 180 / std::numbers::pi},
                    {"battery_range", config.vision.battery_range}, {"face_range", config.vision.face_range},
                    {"edge_range", config.vision.edge_range}};
-    j["infrared"] = {{"range", config.infrared.range}, {"half_angle_deg", config.infrared.half_angle * 180 / std::numbers::pi}};
+    j["infrared"] = {{"range", config.infrared.range},
+                     {"half_angle_deg", config.infrared.half_angle * 180 / std::numbers::pi}};
     j["battery_radius"] = config.batteries.radius;
     auto& robots = j["robots"] = nlohmann::ordered_json::array();
     for (int r = 0; r < world.num_robots(); ++r) {

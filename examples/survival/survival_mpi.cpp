@@ -95,8 +95,9 @@ int run_rank0(int argc, char** argv, int size) {
   };
   const int code = survival::run_program("survival_mpi", [&](survival::ProgramState& state) {
     survival::ProgramOptions o;
-    survival::CommandLine cli("survival_mpi", "survival_mpi: survival over MPI ranks (mpirun -np N survival_mpi ...): " +
-                                                  survival::program_description("survival").substr(10));
+    survival::CommandLine cli("survival_mpi",
+                              "survival_mpi: survival over MPI ranks (mpirun -np N survival_mpi ...): " +
+                                  survival::program_description("survival").substr(10));
     survival::define_program("survival", cli, o);
     if (!cli.parse(argc, argv)) return 0;
     if (!o.merge.empty()) {  // no run to spread: rank 0 merges alone
@@ -109,7 +110,8 @@ int run_rank0(int argc, char** argv, int size) {
         survival::require_only(cli, "--resume", {"--resume", "--quiet"});
         return survival::resume_job(o.resume, state);
       }
-      return survival::start_new_job(cli, o, state, [&](const survival::SurvivalConfig&, std::vector<survival::RunJob>&) {
+      return survival::start_new_job(cli, o, state, [&](const survival::SurvivalConfig&,
+                                                        std::vector<survival::RunJob>&) {
         if (o.record.enabled()) {
           throw survival::InputError("--record: survival_mpi records no replay; record the run with survival");
         }
@@ -183,7 +185,8 @@ int run_other_rank(int rank) {
         a.parts.empty() ? 0 : survival::parse_job_json(a.parts.front().job_text, "job.json").checkpoint_every;
     survival::mpi::serve(all, all.empty() ? 1 : all.front().config.run.threads, every);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "survival_mpi: error: rank %d: %s\n", rank, survival::printable(e.what(), 2000, false).c_str());
+    std::fprintf(stderr, "survival_mpi: error: rank %d: %s\n", rank,
+                 survival::printable(e.what(), 2000, false).c_str());
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   return 0;

@@ -54,7 +54,8 @@ int best_index(const std::vector<survival::AgentSummary>& agents, int robot) {
       continue;
     }
     const auto& b = agents[static_cast<std::size_t>(best)];
-    if (std::tie(a.reproductive_matings, a.matings, a.batteries) > std::tie(b.reproductive_matings, b.matings, b.batteries)) {
+    if (std::tie(a.reproductive_matings, a.matings, a.batteries) >
+        std::tie(b.reproductive_matings, b.matings, b.batteries)) {
       best = i;
     }
   }
@@ -136,9 +137,10 @@ TransferRun run_transfer(const survival::SurvivalConfig& large, const survival::
   c1.evolution.generations = phase1;
   t.phase1 = survival::run_evolution(c1, run);
   // The subpopulations of robots 0 and 1 as they stand after their last reported generation (robot-major).
-  const auto n_carried = static_cast<std::size_t>(small.robots) * static_cast<std::size_t>(c1.evolution.num_virtual_agents);
-  const std::vector<embevo::Genotype> carried(t.phase1.final_population.begin(),
-                                              t.phase1.final_population.begin() + static_cast<std::ptrdiff_t>(n_carried));
+  const auto n_carried =
+      static_cast<std::size_t>(small.robots) * static_cast<std::size_t>(c1.evolution.num_virtual_agents);
+  const std::vector<embevo::Genotype> carried(
+      t.phase1.final_population.begin(), t.phase1.final_population.begin() + static_cast<std::ptrdiff_t>(n_carried));
   // Phase 2: two subpopulations in the small arena, from the run's second seed.
   survival::SurvivalConfig c2 = small;
   c2.evolution.generations = phase2;
@@ -303,7 +305,8 @@ int main(int argc, char** argv) {
                    static_cast<double>(recorded.replay.size()) / 1e6, survival::printable(record.file, 300).c_str());
     }
     std::fprintf(stderr, "transfer: matings with shaping %.2f ± %.2f, without %.2f ± %.2f (%.0f s); outputs in %s\n",
-                 summary["matings_with_shaping"]["mean"].get<double>(), summary["matings_with_shaping"]["std"].get<double>(),
+                 summary["matings_with_shaping"]["mean"].get<double>(),
+                 summary["matings_with_shaping"]["std"].get<double>(),
                  summary["matings_without_shaping"]["mean"].get<double>(),
                  summary["matings_without_shaping"]["std"].get<double>(), wall,
                  survival::printable(out.path().string(), 300).c_str());

@@ -210,7 +210,9 @@ TEST_CASE("centralized_selection: tournament winners in the new population follo
     const std::vector<int> found =
         unchanged(embevo::centralized_selection(population, fitness, layout, copies, config, rng), population);
     REQUIRE(found.size() == static_cast<std::size_t>(n));
-    for (const int i : found) ++wins_by_rank[static_cast<std::size_t>(n - 1 - static_cast<int>(fitness[static_cast<std::size_t>(i)]))];
+    for (const int i : found) {
+      ++wins_by_rank[static_cast<std::size_t>(n - 1 - static_cast<int>(fitness[static_cast<std::size_t>(i)]))];
+    }
   }
   // 30000 selections; rank i expected 30000 * 2 (10 - i) / 90.
   std::vector<double> expected(n);

@@ -787,7 +787,9 @@ TEST_CASE("set_population replaces the initial genotypes robot-major and restart
   Evo<> evo(world, small_layout(), c, 5);
   const int n_va = c.num_virtual_agents;
   std::vector<Genotype> given;
-  for (int i = 0; i < 2 * n_va; ++i) given.push_back(Genotype(static_cast<std::size_t>(small_layout().size()), 100.0 + i));
+  for (int i = 0; i < 2 * n_va; ++i) {
+    given.push_back(Genotype(static_cast<std::size_t>(small_layout().size()), 100.0 + i));
+  }
   evo.set_population(given);
   for (int r = 0; r < 2; ++r) {
     for (int n = 0; n < n_va; ++n) {
@@ -850,7 +852,8 @@ TEST_CASE("the world's reports are checked in every build: no self-mating, no pa
   CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
                if (step == 2 && robot == 0) out.mating_partner = 0;
              }),
-             Catch::Contains("robot 0") && Catch::Contains("mating_partner 0") && Catch::Contains("cannot mate with itself"));
+             Catch::Contains("robot 0") && Catch::Contains("mating_partner 0") &&
+                 Catch::Contains("cannot mate with itself"));
   CHECK_THAT(run_with([](long step, int robot, const mock::World::Slot&, StepOutcome& out) {
                if (step == 2 && robot == 0) out.mating_partner = 3;  // 3 robots: 0..2
              }),

@@ -92,7 +92,8 @@ TEST_CASE("the cut point is uniform on {1, ..., n-1} (chi-square, fixed seed)") 
   const double expected = trials / (n - 1.0);
   double chi2 = 0.0;
   for (int c = 1; c <= n - 1; ++c) {
-    chi2 += (counts[static_cast<std::size_t>(c)] - expected) * (counts[static_cast<std::size_t>(c)] - expected) / expected;
+    chi2 += (counts[static_cast<std::size_t>(c)] - expected) * (counts[static_cast<std::size_t>(c)] - expected) /
+            expected;
   }
   CHECK(chi2 < 85.35);
   CHECK(counts[0] == 0);

@@ -89,7 +89,8 @@ TEST_CASE("the normalized basis sums to 1 and is non-negative everywhere (random
     double sum = 0.0;
     for (std::size_t k = 0; k < phi.size(); ++k) {
       REQUIRE(phi[k] >= 0.0);
-      const bool in_block = k >= static_cast<std::size_t>(12 * selector) && k < static_cast<std::size_t>(12 * selector + 12);
+      const bool in_block =
+          k >= static_cast<std::size_t>(12 * selector) && k < static_cast<std::size_t>(12 * selector + 12);
       if (!in_block) REQUIRE(phi[k] == 0.0);  // other selector's grid and the specials are off
       sum += phi[k];
     }
@@ -341,12 +342,14 @@ TEST_CASE("RbfPotential<D, PortableMath>: Eq. 9-10 with embevo::math's exp, with
   for (double& x : v) x = embevo::normal(rng, 0.0, 0.1);
   double worst = 0.0;
   for (int i = 0; i < 20000; ++i) {
-    const State2 s = State2::continuous({embevo::uniform01(rng), embevo::uniform01(rng)}, embevo::uniform_int(rng, 0, 1));
+    const State2 s =
+        State2::continuous({embevo::uniform01(rng), embevo::uniform01(rng)}, embevo::uniform_int(rng, 0, 1));
     const double a = libm.value(s, v);
     const double b = portable.value(s, v);
     REQUIRE(b == portable.value_general(s, v));
     worst = std::max(worst, std::abs(a - b));
   }
   CHECK(worst < 1e-15);
-  CHECK(portable.value(State2::special_state(1), v) == v[static_cast<std::size_t>(portable.first_special_parameter() + 1)]);
+  CHECK(portable.value(State2::special_state(1), v) ==
+        v[static_cast<std::size_t>(portable.first_special_parameter() + 1)]);
 }

@@ -233,7 +233,9 @@ TEST_CASE("sincos: special values, signed zeros and a huge argument") {
 
 TEST_CASE("atan2: the special values of C Annex F, quadrants and signed zeros") {
   const double pi = std::numbers::pi;
-  const auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
+  const auto same = [](double a, double b) {
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+  };
   CHECK(same(math::atan2(0.0, 0.0), 0.0));
   CHECK(same(math::atan2(-0.0, 0.0), -0.0));
   CHECK(math::atan2(0.0, -0.0) == pi);

@@ -233,7 +233,8 @@ TEST_CASE("ziggurat normal: chi-square on 64 bins and Kolmogorov-Smirnov against
     const double lo = b == 0 ? -INFINITY : -3.875 + 0.125 * (b - 1);
     const double hi = b == 63 ? INFINITY : -3.875 + 0.125 * b;
     const double expected = n * (normal_cdf(hi) - normal_cdf(lo));
-    chi2 += (counts[static_cast<std::size_t>(b)] - expected) * (counts[static_cast<std::size_t>(b)] - expected) / expected;
+    chi2 += (counts[static_cast<std::size_t>(b)] - expected) * (counts[static_cast<std::size_t>(b)] - expected) /
+            expected;
   }
   // 63 degrees of freedom: P(chi2 > 103.4) = 0.001.
   CHECK(chi2 < 103.4);

@@ -342,7 +342,9 @@ TEST_CASE("masked greedy: the maximum among the allowed actions, ties among them
   Rng a(808);
   Rng b(808);
   const ActionValues<5> ties = ActionValues<5>::Zero();
-  for (int i = 0; i < 200; ++i) REQUIRE(embevo::greedy_action(ties, a, embevo::all_actions) == embevo::greedy_action(ties, b));
+  for (int i = 0; i < 200; ++i) {
+    REQUIRE(embevo::greedy_action(ties, a, embevo::all_actions) == embevo::greedy_action(ties, b));
+  }
   CHECK(a == b);
 }
 
@@ -471,7 +473,8 @@ TEST_CASE("action_probabilities is the distribution select samples, for every po
       INFO("tau " << tau);
       const auto [chi2, df] = check_against_probabilities(BoltzmannPolicy(tau), q, mask, ++seed, 30000);
       CHECK(chi2 < kChi2Critical[df]);
-      const auto [chi2p, dfp] = check_against_probabilities(embevo::PortableBoltzmannPolicy(tau), q, mask, ++seed, 30000);
+      const auto [chi2p, dfp] =
+          check_against_probabilities(embevo::PortableBoltzmannPolicy(tau), q, mask, ++seed, 30000);
       CHECK(chi2p < kChi2Critical[dfp]);
     }
     for (const double eps : {0.0, 0.1, 1.0}) {

@@ -296,7 +296,8 @@ TEST_CASE("shaping: Phi(s) is subtracted on line 15 and gamma*Phi(s') added on l
   CHECK(learner.potential() == 1.0);
 
   // Step 2: λ = 0 empties the old rows; Φ(s1) = 1.0 stored by end_step is the Φ(s) of line 15:
-  // δ = 0 − Q(s1,1) − 1.0 + 0.5·(Q(s0,0) + 0.2) = −1 + 0.5·(0.12 + 0.2) = −0.84; Θ(2,1) = Θ(3,1) = 0.4·(−0.84)/2 = −0.168.
+  // δ = 0 − Q(s1,1) − 1.0 + 0.5·(Q(s0,0) + 0.2) = −1 + 0.5·(0.12 + 0.2) = −0.84;
+  // Θ(2,1) = Θ(3,1) = 0.4·(−0.84)/2 = −0.168.
   learner.begin_step(false, s1, 999.0, rng);  // not re-initialized: the 999 is ignored
   CHECK(learner.active_trace_rows() == 2);
   learner.end_step(0.0, s0, 0.2, rng);

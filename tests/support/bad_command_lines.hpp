@@ -100,7 +100,9 @@ inline std::vector<BadCommandLine> bad_command_lines(std::uint64_t seed) {
         const bool zero_allowed = f == "--seed" || f == "--steps" || f == "--save-every" || f == "--checkpoint-every";
         if (!zero_allowed) cases.push_back({program, with_base({f, "0"}), f});
       } else if (f == "--selection") {
-        for (const char* v : {"random", "Embodied", "both ", "embodied,centralized"}) cases.push_back({program, with_base({f, v}), f});
+        for (const char* v : {"random", "Embodied", "both ", "embodied,centralized"}) {
+          cases.push_back({program, with_base({f, v}), f});
+        }
       } else if (f == "--record-selection") {
         for (const char* v : {"both", "Embodied", "random"}) cases.push_back({program, with_base({f, v}), f});
       } else if (f == "--record-shaping") {
@@ -135,10 +137,12 @@ inline std::vector<BadCommandLine> bad_command_lines(std::uint64_t seed) {
   cases.push_back({"survival", {"--record-agent", "1"}, "--record-agent"});
   cases.push_back({"survival", {"--record", "r.replay", "--record-run", "1"}, "--record-run"});
   cases.push_back({"survival", {"--record", "r.replay", "--record-robot", "1"}, "--record-robot"});
-  cases.push_back({"survival", {"--record", "r.replay", "--record-generation", "1", "--record-last", "5"}, "--record-last"});
+  cases.push_back({"survival", {"--record", "r.replay", "--record-generation", "1", "--record-last", "5"},
+                   "--record-last"});
   cases.push_back({"survival", {"--generations", "3", "--record", "r.replay", "--record-generation", "4"},
                    "--record-generation"});
-  cases.push_back({"survival", {"--agents", "3", "--record", "r.replay", "--record-generation", "1", "--record-agent", "3"},
+  cases.push_back({"survival",
+                   {"--agents", "3", "--record", "r.replay", "--record-generation", "1", "--record-agent", "3"},
                    "--record-agent"});
   cases.push_back({"survival", {"--record", "r.replay", "--record-generation", "1", "--record-time-sharing", "61"},
                    "--record-time-sharing"});

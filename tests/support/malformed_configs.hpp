@@ -94,11 +94,15 @@ class Generator {
     const bool numeric = e.kind == survival::KeyEntry::Kind::integer || e.kind == survival::KeyEntry::Kind::seed ||
                          e.kind == survival::KeyEntry::Kind::number || e.kind == survival::KeyEntry::Kind::angle;
     if (numeric) {
-      for (const char* raw : {"\"12\"", "true", "null", "[1]", "{}", "\"\"", "[]"}) replace("wrong type", raw, Expect::reject);
+      for (const char* raw : {"\"12\"", "true", "null", "[1]", "{}", "\"\"", "[]"}) {
+        replace("wrong type", raw, Expect::reject);
+      }
     } else if (e.kind == survival::KeyEntry::Kind::boolean) {
       for (const char* raw : {"1", "0", "\"true\"", "null", "[true]", "{}"}) replace("wrong type", raw, Expect::reject);
     } else if (e.kind == survival::KeyEntry::Kind::choice) {
-      for (const char* raw : {"1", "true", "null", "\"\"", "\"bogus\"", "[\"x\"]"}) replace("wrong type", raw, Expect::reject);
+      for (const char* raw : {"1", "true", "null", "\"\"", "\"bogus\"", "[\"x\"]"}) {
+        replace("wrong type", raw, Expect::reject);
+      }
       std::string upper = e.options.front();
       std::transform(upper.begin(), upper.end(), upper.begin(), [](unsigned char c) { return std::toupper(c); });
       replace("wrong type", "\"" + upper + "\"", Expect::reject);
@@ -144,7 +148,8 @@ class Generator {
       for (const double v : values) {
         if (integral && (std::fabs(v) > 9.2e18 || v != std::floor(v))) continue;
         const bool in = r.contains(v) && !(e.kind == survival::KeyEntry::Kind::seed && v < 0);
-        std::string raw = integral ? nlohmann::json(static_cast<long long>(v)).dump() : survival::format_number_exact(v);
+        std::string raw =
+            integral ? nlohmann::json(static_cast<long long>(v)).dump() : survival::format_number_exact(v);
         if (integral && e.kind == survival::KeyEntry::Kind::seed && v >= 9.2e18) continue;
         if (e.kind == survival::KeyEntry::Kind::numbers) raw = "[" + raw + ", " + raw + "]";
         replace(in ? "in range" : "out of range", raw, in ? Expect::either : Expect::reject);
@@ -225,9 +230,11 @@ class Generator {
         {"evolution.generations", "evolution.agents_per_robot"});
     add({{"evolution", {{"selection", "centralized"}, {"tournament_size", static_cast<int>(u(9, 16000))}}}},
         {"evolution.tournament_size"});
-    add({{"robots", 16}, {"evolution", {{"agents_per_robot", 1000}}}, {"learning", {{"angle_tiles", 100}, {"distance_tiles", 100}}}},
+    add({{"robots", 16}, {"evolution", {{"agents_per_robot", 1000}}},
+         {"learning", {{"angle_tiles", 100}, {"distance_tiles", 100}}}},
         {"evolution.agents_per_robot"});
-    add({{"run", {{"save_every", 1}}}, {"robots", 16}, {"evolution", {{"agents_per_robot", 1000}, {"generations", 1000000}}}},
+    add({{"run", {{"save_every", 1}}}, {"robots", 16},
+         {"evolution", {{"agents_per_robot", 1000}, {"generations", 1000000}}}},
         {"run.save_every", "evolution.generations"});
     for (const char* pair : {"alpha_range", "gamma_range", "lambda_range", "tau_init_range"}) {
       const double hi = u(0, 0.5);
@@ -239,20 +246,22 @@ class Generator {
       add({{"robot", {{point, {r * std::cos(angle), r * std::sin(angle)}}}}}, {std::string("robot.") + point});
     }
     add({{"robot", {{"wheel_base", u(0.221, 2.0)}}}}, {"robot.wheel_base"});
-    add({{"robot", {{"body_radius", u(0.5, 1.0)}, {"camera", {0, 0}}, {"jaw", {0, 0}}, {"ir_port", {0, 0}}, {"face", {0, 0}},
-                    {"tail_led", {0, 0}}}},
+    add({{"robot", {{"body_radius", u(0.5, 1.0)}, {"camera", {0, 0}}, {"jaw", {0, 0}}, {"ir_port", {0, 0}},
+                    {"face", {0, 0}}, {"tail_led", {0, 0}}}},
          {"arena", {{"width", u(0.1, 1.0)}}}},
         {"arena.width", "arena.height", "robots", "arena.batteries"});
     add({{"arena", {{"battery_wall_margin", u(1.25, 10)}}}}, {"arena.battery_wall_margin"});
     add({{"robots", 16}, {"arena", {{"width", u(0.5, 1.2)}, {"height", u(0.5, 1.2)}}}}, {"robots", "arena.batteries"});
     add({{"arena", {{"capture_distance", u(1.0, 10.0)}}}}, {"arena.capture_distance", "arena.batteries"});
     add({{"arena", {{"relocation_clearance", u(1.2, 10.0)}}}}, {"arena.relocation_clearance", "arena.batteries"});
-    add({{"arena", {{"batteries", 32}, {"battery_radius", u(0.4, 1.0)}, {"battery_wall_margin", 0}}}}, {"arena.batteries"});
+    add({{"arena", {{"batteries", 32}, {"battery_radius", u(0.4, 1.0)}, {"battery_wall_margin", 0}}}},
+        {"arena.batteries"});
     add({{"arena", {{"step_seconds", u(1.0, 10.0)}}}}, {"arena.step_seconds"});
     add({{"task", {{"foraging_action_2", {u(1000, 2000), 0}}}}}, {"arena.step_seconds"});
     add({{"vision", {{"field_of_view_half_angle_deg", u(1, 40)}}}}, {"vision.full_range_half_angle_deg"});
     for (const char* range : {"battery_range", "tail_led_range", "face_range"}) {
-      add({{"vision", {{"edge_range", u(1.3, 100)}, {"battery_range", 1.2}, {"tail_led_range", 1.2}, {"face_range", 1.2}}}},
+      add({{"vision",
+            {{"edge_range", u(1.3, 100)}, {"battery_range", 1.2}, {"tail_led_range", 1.2}, {"face_range", 1.2}}}},
           {"vision.battery_range", "vision.tail_led_range", "vision.face_range"});
       add({{"vision", {{range, u(0.01, 0.19)}}}}, {std::string("vision.") + range});
     }
@@ -270,7 +279,8 @@ class Generator {
     for (int i = 0; i < 400; ++i) {
       std::string t = full;
       const auto at = static_cast<std::size_t>(embevo::uniform_int(rng_, 1, static_cast<int>(full.size()) - 2));
-      static const char* bad[] = {"\xff", "\xfe", "\xc0\xaf", "\xed\xa0\x80", "\x80", "\xe2\x82", "\xf8\x88\x80\x80\x80"};
+      static const char* bad[] = {"\xff", "\xfe", "\xc0\xaf", "\xed\xa0\x80",
+                                  "\x80", "\xe2\x82", "\xf8\x88\x80\x80\x80"};
       t.insert(at, bad[embevo::uniform_int(rng_, 0, 6)]);
       out.push_back({"not UTF-8", t, Expect::reject, {}});
     }

@@ -26,7 +26,8 @@ struct Fingerprint {
 
 // A double with uniformly random sign, exponent in [emin, emax] and mantissa.
 double random_double(embevo::Rng& rng, int emin, int emax) {
-  const auto e = static_cast<std::uint64_t>(emin + 1023 + static_cast<int>(embevo::uniform_below(rng, static_cast<std::uint64_t>(emax - emin + 1))));
+  const auto e = static_cast<std::uint64_t>(
+      emin + 1023 + static_cast<int>(embevo::uniform_below(rng, static_cast<std::uint64_t>(emax - emin + 1))));
   return std::bit_cast<double>((rng() & 0x800FFFFFFFFFFFFFULL) | (e << 52));
 }
 

@@ -126,7 +126,9 @@ class BatteryField {
   template <embevo::RandomEngine64 G>
   void place_all(std::span<const Pose> robots, const RobotGeometry& geometry, const ArenaConfig& arena, G& rng) {
     check_arena(arena);
-    for (int k = 0; k < count(); ++k) positions_[static_cast<std::size_t>(k)] = draw_free(k, k, robots, geometry, arena, rng);
+    for (int k = 0; k < count(); ++k) {
+      positions_[static_cast<std::size_t>(k)] = draw_free(k, k, robots, geometry, arena, rng);
+    }
   }
 
   // Moves pack `battery` to a free position (uniform over the free set). Throws as place_all does.

@@ -65,13 +65,16 @@ inline constexpr std::size_t kMaxRobots = 16;
 // Throws std::invalid_argument naming the first invalid parameter.
 inline void validate(const ArenaConfig& arena, const RobotGeometry& geometry) {
   const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(geometry.body_radius)) throw std::invalid_argument("RobotGeometry::body_radius must be a positive length (m)");
-  if (!positive(geometry.wheel_base)) throw std::invalid_argument("RobotGeometry::wheel_base must be a positive length (m)");
+  if (!positive(geometry.body_radius))
+    throw std::invalid_argument("RobotGeometry::body_radius must be a positive length (m)");
+  if (!positive(geometry.wheel_base))
+    throw std::invalid_argument("RobotGeometry::wheel_base must be a positive length (m)");
   if (!positive(arena.width) || arena.width <= 2.0 * geometry.body_radius)
     throw std::invalid_argument("ArenaConfig::width must be finite and larger than the robot's diameter (m)");
   if (!positive(arena.height) || arena.height <= 2.0 * geometry.body_radius)
     throw std::invalid_argument("ArenaConfig::height must be finite and larger than the robot's diameter (m)");
-  if (!positive(arena.step_seconds)) throw std::invalid_argument("ArenaConfig::step_seconds must be a positive duration (s)");
+  if (!positive(arena.step_seconds))
+    throw std::invalid_argument("ArenaConfig::step_seconds must be a positive duration (s)");
   if (!(arena.contact_tolerance >= 0.0 && arena.contact_tolerance <= 1e-6))
     throw std::invalid_argument("ArenaConfig::contact_tolerance must be in [0, 1e-6] m");
   if (arena.contact_bisection_iterations < 1 || arena.contact_bisection_iterations > kMaxBisectionLevels)

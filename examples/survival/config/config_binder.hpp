@@ -32,7 +32,10 @@ class ConfigError : public InputError {
  public:
   explicit ConfigError(const std::string& message) : InputError(message), detail_(message) {}
   ConfigError(std::string key, std::string detail, std::string file = "")
-      : InputError(compose(file, key, detail)), key_(std::move(key)), detail_(std::move(detail)), file_(std::move(file)) {}
+      : InputError(compose(file, key, detail)),
+        key_(std::move(key)),
+        detail_(std::move(detail)),
+        file_(std::move(file)) {}
 
   [[nodiscard]] const std::string& key() const noexcept { return key_; }
   [[nodiscard]] const std::string& detail() const noexcept { return detail_; }
@@ -105,7 +108,8 @@ inline std::string describe_json_value(const nlohmann::json& v) {
     case nlohmann::json::value_t::number_integer: return std::to_string(v.get<std::int64_t>());
     case nlohmann::json::value_t::number_unsigned: return std::to_string(v.get<std::uint64_t>());
     case nlohmann::json::value_t::number_float: return format_number_exact(v.get<double>());
-    case nlohmann::json::value_t::string: return "the string \"" + printable(v.get_ref<const std::string&>(), 40) + "\"";
+    case nlohmann::json::value_t::string:
+      return "the string \"" + printable(v.get_ref<const std::string&>(), 40) + "\"";
     case nlohmann::json::value_t::array: {
       const std::size_t n = v.size();
       return n == 0 ? "an empty array" : "an array of " + std::to_string(n) + (n == 1 ? " element" : " elements");
@@ -128,9 +132,13 @@ class ConfigBinder {
   enum class Mode { read, write, document };
 
   // Reading binds the fields to `source`; writing fills `target`; documenting appends one entry per key.
-  static ConfigBinder reader(const nlohmann::json& source) { return ConfigBinder(Mode::read, &source, nullptr, nullptr, ""); }
+  static ConfigBinder reader(const nlohmann::json& source) {
+    return ConfigBinder(Mode::read, &source, nullptr, nullptr, "");
+  }
   static ConfigBinder reader(const nlohmann::json&& source) = delete;  // the binder keeps a pointer to it
-  static ConfigBinder writer(nlohmann::json& target) { return ConfigBinder(Mode::write, nullptr, &target, nullptr, ""); }
+  static ConfigBinder writer(nlohmann::json& target) {
+    return ConfigBinder(Mode::write, nullptr, &target, nullptr, "");
+  }
   static ConfigBinder documenter(std::vector<KeyEntry>& entries) {
     return ConfigBinder(Mode::document, nullptr, nullptr, &entries, "");
   }
@@ -191,7 +199,8 @@ class ConfigBinder {
 
   bool unsigned64(const std::string& key, std::uint64_t& field, KeyDoc doc) {
     const std::string expected = "an integer in [0, 18446744073709551615]";
-    if (!begin(key, expected, nlohmann::json(field), doc, shape(KeyEntry::Kind::seed, Range::closed(0, 1.8446744073709552e19)))) {
+    if (!begin(key, expected, nlohmann::json(field), doc,
+               shape(KeyEntry::Kind::seed, Range::closed(0, 1.8446744073709552e19)))) {
       return false;
     }
     const nlohmann::json& v = *find(key);

@@ -182,7 +182,8 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
   {
     auto b = root.object("genotype", "the genotype's initial distributions and bounds");
     auto& g = c.genotype;
-    b.number("weight_init_mean", g.weight_init.mean, closed(-10.0, 10.0), {"mean of the initial selector weights w", "3.5"});
+    b.number("weight_init_mean", g.weight_init.mean, closed(-10.0, 10.0),
+             {"mean of the initial selector weights w", "3.5"});
     b.number("weight_init_stddev", g.weight_init.stddev, closed(0.0, 10.0),
              {"standard deviation of the initial w", "3.5"});
     b.number("shaping_init_mean", g.shaping_init.mean, closed(-10.0, 10.0),
@@ -193,7 +194,8 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.choice("alpha_bound", alpha_bound, {"initial_range", "unit_interval"},
              {"the bounds alpha is kept in: its initial range (the paper), or [0, 1]", "3.5; ours"});
     g.alpha_bounds = alpha_bound == "unit_interval" ? std::optional(embevo::Bounds::both(0.0, 1.0)) : std::nullopt;
-    detail::interval(b, "alpha_range", g.alpha_init, closed(0.0, 1.0), {"initial range of alpha (learning rate)", "3.5"});
+    detail::interval(b, "alpha_range", g.alpha_init, closed(0.0, 1.0),
+                     {"initial range of alpha (learning rate)", "3.5"});
     detail::interval(b, "gamma_range", g.gamma_init, closed(0.0, 1.0),
                      {"initial range and bounds of gamma (discount factor)", "3.5"});
     detail::interval(b, "lambda_range", g.lambda_init, closed(0.0, 1.0),
@@ -216,9 +218,11 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
                   {{"forage", CooldownMating::forage},
                    {"mating_without_mating_action", CooldownMating::mating_without_mating_action}},
                   {"during the cooldown: forage, or mate without the mating action", "3.3; ours"});
-    b.enumeration("cooldown_clock", t.cooldown_clock, {{"agent", CooldownClock::agent}, {"world", CooldownClock::world}},
+    b.enumeration("cooldown_clock", t.cooldown_clock,
+                  {{"agent", CooldownClock::agent}, {"world", CooldownClock::world}},
                   {"whose steps the cooldown counts: the agent's in control, or the world's", "3.3; ours"});
-    b.boolean("cooldown_answers", t.cooldown_answers, {"whether an agent in its cooldown answers invitations", "3.3; ours"});
+    b.boolean("cooldown_answers", t.cooldown_answers,
+              {"whether an agent in its cooldown answers invitations", "3.3; ours"});
     b.boolean("cooldown_carries_over", t.cooldown_carries_over,
               {"whether a cooldown resumes in the agent's next time-sharing", "3.3; ours"});
     for (std::size_t i = 0; i < t.foraging_actions.size(); ++i) {
@@ -255,7 +259,8 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
              {"eligibility traces (Eq. 5, Algorithm 3 lines 11-13)", "2.3.1"});
     b.boolean("shaping", l.shaping, {"use the evolved shaping rewards in the Q-value updates", "5"});
     b.enumeration("step_divisor", l.step_divisor,
-                  {{"tilings", embevo::StepDivisor::tilings}, {"active_features", embevo::StepDivisor::active_features}},
+                  {{"tilings", embevo::StepDivisor::tilings},
+                   {"active_features", embevo::StepDivisor::active_features}},
                   {"Algorithm 3 line 23's divisor: N_t as printed, or |I_s|", "App. C; ours"});
     b.enumeration("special_tiles", l.special_tiles,
                   {{"single", embevo::SpecialTiles::single}, {"per_tiling", embevo::SpecialTiles::per_tiling}},
@@ -302,7 +307,8 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
                     {"nothing is seen beyond this angle", "3.1"});
     b.angle_degrees("full_range_half_angle_deg", v.full_range_half_angle, closed(0.0, 180.0),
                     {"within this angle the full ranges apply", "3.1"});
-    b.number("battery_range", v.battery_range, above(0.0, 100.0), {"battery LED range within the full angle, m", "3.1"});
+    b.number("battery_range", v.battery_range, above(0.0, 100.0),
+             {"battery LED range within the full angle, m", "3.1"});
     b.number("tail_led_range", v.tail_led_range, above(0.0, 100.0), {"tail LED range within the full angle, m", "3.1"});
     b.number("face_range", v.face_range, above(0.0, 100.0), {"face range within the full angle, m", "3.1"});
     b.number("edge_range", v.edge_range, above(0.0, 100.0), {"range of every target at the field's edge, m", "3.1"});
@@ -328,7 +334,8 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.number("face_distance_max", c.encoder.face_distance_max, above(0.0, 100.0), {"d_max of faces, m", "3.3"});
     b.enumeration("mating_target", c.encoder.mating_target,
                   {{"face_first", MatingTargetRule::face_first}, {"nearest", MatingTargetRule::nearest}},
-                  {"the mating module's target: a visible face first, or the nearer of face and tail LED", "3.3; ours"});
+                  {"the mating module's target: a visible face first, or the nearer of face and tail LED",
+                   "3.3; ours"});
     b.boolean("selector_beyond_range_not_visible", c.encoder.selector_beyond_range_not_visible,
               {"selector inputs of targets beyond d_max read -1 (not visible) instead of 0", "3.4; ours"});
     b.finish();

@@ -189,7 +189,8 @@ inline const std::vector<ConfigRule>& config_rules() {
        "one run's saved populations fit in 2 GiB (saved generations x robots x evolution.agents_per_robot x the "
        "genes)",
        [](const SurvivalConfig& c) -> std::string {
-         const double bytes = saved_generations(c) * c.robots * c.evolution.num_virtual_agents * (genes(c) * 8.0 + 64.0);
+         const double bytes =
+             saved_generations(c) * c.robots * c.evolution.num_virtual_agents * (genes(c) * 8.0 + 64.0);
          if (bytes <= kMaxSavedPopulationBytes) return "";
          return "saved populations that fit in 2 GiB per run (saved generations x robots x "
                 "evolution.agents_per_robot x genes), got " + num(bytes / (1ull << 30)) + " GiB";
@@ -203,7 +204,8 @@ inline const std::vector<ConfigRule>& config_rules() {
        "genes (set by the reader)",
        [](const SurvivalConfig& c) -> std::string {
          if (c.genotype.num_foraging_shaping == foraging_shaping_genes(c.learning) &&
-             c.genotype.num_mating_shaping == mating_shaping_genes(c.learning) && c.genotype.num_selector_weights == 5) {
+             c.genotype.num_mating_shaping == mating_shaping_genes(c.learning) &&
+             c.genotype.num_selector_weights == 5) {
            return "";
          }
          return "genotype segments of " + std::to_string(foraging_shaping_genes(c.learning)) + " and " +
@@ -268,8 +270,8 @@ inline const std::vector<ConfigRule>& config_rules() {
                                  : clearance >= body && c.robots * std::numbers::pi * clearance * clearance > area / 4
                                      ? "@arena.relocation_clearance@"
                                      : "";
-         return key + "room for every pack (the robots and the other packs may exclude at most half of the " + num(area) +
-                " m^2 where a pack's centre can lie; a robot excludes a disc of radius " +
+         return key + "room for every pack (the robots and the other packs may exclude at most half of the " +
+                num(area) + " m^2 where a pack's centre can lie; a robot excludes a disc of radius " +
                 num(pack_exclusion_radius(c)) + " m), got " + num(excluded) + " m^2 excluded";
        }},
       {"arena.step_seconds",

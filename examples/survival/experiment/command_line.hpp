@@ -53,7 +53,8 @@ inline const std::vector<ModelFlag>& model_flags() {
       {"--threads", "run.threads", "T", "runs in parallel (no output depends on it)"},
       {"--seed", "run.seed", "S", "master seed"},
       {"--agents", "evolution.agents_per_robot", "N", "virtual agents per robot"},
-      {"--save-every", "run.save_every", "K", "save the populations every K generations (0: only the figures' and the last)"},
+      {"--save-every", "run.save_every", "K",
+       "save the populations every K generations (0: only the figures' and the last)"},
   };
   return flags;
 }
@@ -121,7 +122,8 @@ inline void apply_key(SurvivalConfig& config, const std::string& key, std::uint6
 
 class CommandLine {
  public:
-  CommandLine(std::string program, const std::string& description) : app_(description, program), program_(std::move(program)) {
+  CommandLine(std::string program, const std::string& description)
+      : app_(description, program), program_(std::move(program)) {
     app_.footer("Configuration keys, their ranges and these flags: docs/CONFIG.md. Outputs: docs/OUTPUTS.md.");
     app_.get_formatter()->column_width(30);
   }
@@ -253,7 +255,9 @@ class CommandLine {
         if (arg == "--") break;
         times += arg == flag || arg.rfind(flag + "=", 0) == 0 ? 1 : 0;
       }
-      if (times > 1) throw InputError(flag + ": expected once (with all its values), given " + std::to_string(times) + " times");
+      if (times > 1) {
+        throw InputError(flag + ": expected once (with all its values), given " + std::to_string(times) + " times");
+      }
     }
     return true;
   }
@@ -340,7 +344,8 @@ class CommandLine {
       if (colon != std::string::npos) {
         const std::string flag = m.substr(0, colon);
         const std::string rest = m.substr(colon + 2);
-        if (rest.rfind("1 required ", 0) == 0 && rest.size() > 19 && rest.compare(rest.size() - 8, 8, " missing") == 0) {
+        if (rest.rfind("1 required ", 0) == 0 && rest.size() > 19 &&
+            rest.compare(rest.size() - 8, 8, " missing") == 0) {
           return flag + ": expected a value (" + rest.substr(11, rest.size() - 19) + "), got none";
         }
         if (rest.rfind("At Most 1 required but received ", 0) == 0) {

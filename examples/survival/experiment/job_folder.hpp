@@ -218,7 +218,8 @@ inline void write_job_outputs(const std::filesystem::path& folder, const Surviva
       batteries += last.at("batteries_mean").get<double>();
     }
     const auto k = static_cast<double>(list.size());
-    finals[selection] = {{"reproductive_matings_mean_over_runs", repro / k}, {"batteries_mean_over_runs", batteries / k}};
+    finals[selection] = {{"reproductive_matings_mean_over_runs", repro / k},
+                         {"batteries_mean_over_runs", batteries / k}};
   }
   summary["final"] = finals;
   write_file_atomically(folder / "summary.json", summary.dump(2) + "\n");

@@ -1,6 +1,7 @@
 // The files a survival run writes (formats in docs/OUTPUTS.md): generations.csv, populations/*.json,
-// runs/*.csv and runs/*.json (each run's part, written as the run finishes), summary.json, config.json. Each is built in memory and written whole (write_file_atomically). Numbers are
-// printed with a fixed format so that the same run gives byte-identical files.
+// runs/*.csv and runs/*.json (each run's part, written as the run finishes), summary.json, config.json. Each is built
+// in memory and written whole (write_file_atomically). Numbers are printed with a fixed format so that the same run
+// gives byte-identical files.
 #pragma once
 
 #include "survival/config/survival_config.hpp"
@@ -55,7 +56,9 @@ inline std::string population_json(const SavedPopulation& p, const RunResult& re
   j["selection"] = result.selection;
   j["generation"] = p.generation;
   auto& segments = j["segments"] = nlohmann::ordered_json::array();
-  for (const auto& s : layout.segments()) segments.push_back({{"name", s.name}, {"offset", s.offset}, {"size", s.size}});
+  for (const auto& s : layout.segments()) {
+    segments.push_back({{"name", s.name}, {"offset", s.offset}, {"size", s.size}});
+  }
   auto& agents = j["agents"] = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < p.agents.size(); ++i) {
     const AgentSummary& a = p.agents[i];
@@ -144,7 +147,8 @@ inline std::vector<OutputFile> run_part_files(const RunResult& result) {
   std::string csv = generations_csv_header();
   append_generation_rows(csv, result);
   const std::string stem = run_file_stem(result);
-  return {{"runs/" + stem + ".csv", std::move(csv)}, {"runs/" + stem + ".json", run_summary_json(result).dump(2) + "\n"}};
+  return {{"runs/" + stem + ".csv", std::move(csv)},
+          {"runs/" + stem + ".json", run_summary_json(result).dump(2) + "\n"}};
 }
 
 inline void write_run_files(const std::filesystem::path& out, const RunResult& result) {

@@ -48,7 +48,8 @@ struct ProgramOptions {
 
 // The six programs, in the order docs/CONFIG.md lists them.
 inline const std::vector<std::string>& program_names() {
-  static const std::vector<std::string> names = {"survival", "transfer", "analyze", "scene", "bounds", "learning_curves"};
+  static const std::vector<std::string> names = {"survival", "transfer", "analyze",
+                                                 "scene", "bounds", "learning_curves"};
   return names;
 }
 
@@ -232,7 +233,8 @@ inline void define_program(const std::string& program, CommandLine& cli, Program
                  "a file name");
     cli.app().get_option("--population")->required();
     cli.add_config("JSON config applied over the paper's settings: the reading to test under (docs/CONFIG.md)");
-    cli.add_integer("--trials", o.trials, 1, 1000000, "N", "test lifetimes; trial k uses agent k mod N_va of every robot");
+    cli.add_integer("--trials", o.trials, 1, 1000000, "N",
+                    "test lifetimes; trial k uses agent k mod N_va of every robot");
     cli.add_integer("--bin", o.bin, 1, 10000000, "N", "steps per bin of the curve");
     cli.add_model_flags({"--threads", "--seed", "--agents"});
     cli.add_out();

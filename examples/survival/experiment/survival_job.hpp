@@ -341,7 +341,9 @@ inline JobDone finish_job(JobRun& job, Runner&& runner) {
 // The program's last line on stderr.
 inline void print_job_done(const char* program, const JobRun& job, const JobDone& done) {
   std::fprintf(stderr, "%s: %zu run(s)", program, done.runs);
-  if (job.parts.size() > 1 || !job.parts.front().folder.empty()) std::fprintf(stderr, " of %zu point(s)", job.parts.size());
+  if (job.parts.size() > 1 || !job.parts.front().folder.empty()) {
+    std::fprintf(stderr, " of %zu point(s)", job.parts.size());
+  }
   if (done.finished > 0) std::fprintf(stderr, " (resumed: %zu finished before)", done.finished);
   std::fprintf(stderr, ", %lld agent-steps in %.1f s (%.2f M agent-steps/s); outputs in %s\n",
                static_cast<long long>(done.agent_steps), done.wall_seconds,

@@ -71,7 +71,8 @@ inline Sweep parse_sweep(const std::string& text, const std::string& label) {
   if (o.contains("runs")) {
     const auto& r = o["runs"];
     if (!r.is_number_unsigned() || r.get<unsigned long long>() < 1 || r.get<unsigned long long>() > 10000) {
-      throw ConfigError("runs", "expected an integer in [1, 10000] (runs per point), got " + describe_json_value(j["runs"]),
+      throw ConfigError("runs",
+                        "expected an integer in [1, 10000] (runs per point), got " + describe_json_value(j["runs"]),
                         label);
     }
     sweep.runs = r.get<int>();
@@ -87,7 +88,9 @@ inline Sweep parse_sweep(const std::string& text, const std::string& label) {
     const std::string key = "points[" + std::to_string(i) + "]";
     if (!p.is_object()) throw ConfigError(key, "expected an object {\"name\": ..., \"config\": {...}}", label);
     for (const auto& [k, v] : p.items()) {
-      if (k != "name" && k != "config") throw ConfigError(key + "." + k, "unknown key: expected \"name\" or \"config\"", label);
+      if (k != "name" && k != "config") {
+        throw ConfigError(key + "." + k, "unknown key: expected \"name\" or \"config\"", label);
+      }
     }
     SweepPoint point;
     if (!p.contains("name") || !p["name"].is_string() || !valid_point_name(p["name"].get<std::string>())) {
@@ -98,7 +101,9 @@ inline Sweep parse_sweep(const std::string& text, const std::string& label) {
     }
     point.name = p["name"].get<std::string>();
     for (const auto& earlier : sweep.points) {
-      if (earlier.name == point.name) throw ConfigError(key + ".name", "expected a name of its own, \"" + point.name + "\" is taken", label);
+      if (earlier.name == point.name) {
+        throw ConfigError(key + ".name", "expected a name of its own, \"" + point.name + "\" is taken", label);
+      }
     }
     if (p.contains("config")) {
       if (!p["config"].is_object()) throw ConfigError(key + ".config", "expected an object (a partial config)", label);

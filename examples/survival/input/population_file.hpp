@@ -67,7 +67,9 @@ inline PopulationFile read_population_file(const std::filesystem::path& file, co
   nlohmann::json j;
   JsonDocumentError error;
   if (!parse_json_document(text, j, error, kMaxJsonDepth, true)) throw ConfigError(error.key, error.detail, name);
-  if (!j.is_object()) throw ConfigError("", "expected a population file (a JSON object), got " + describe_json_value(j), name);
+  if (!j.is_object()) {
+    throw ConfigError("", "expected a population file (a JSON object), got " + describe_json_value(j), name);
+  }
   PopulationFile p;
   const nlohmann::json& selection = detail::member(j, "selection", "", name);
   const auto known = [](const std::string& text) {
@@ -75,11 +77,13 @@ inline PopulationFile read_population_file(const std::filesystem::path& file, co
            text == embevo::selection_scheme_name(embevo::SelectionScheme::centralized);
   };
   if (!selection.is_string() || !known(selection.get_ref<const std::string&>())) {
-    throw ConfigError("selection", "expected \"embodied\" or \"centralized\", got " + describe_json_value(selection), name);
+    throw ConfigError("selection", "expected \"embodied\" or \"centralized\", got " + describe_json_value(selection),
+                      name);
   }
   p.selection = selection.get<std::string>();
   p.run = detail::population_integer(detail::member(j, "run", "", name), "run", 0, 1000000, name);
-  p.generation = detail::population_integer(detail::member(j, "generation", "", name), "generation", 1, 100000000, name);
+  p.generation =
+      detail::population_integer(detail::member(j, "generation", "", name), "generation", 1, 100000000, name);
   const nlohmann::json& agents = detail::member(j, "agents", "", name);
   if (!agents.is_array() || agents.empty()) {
     throw ConfigError("agents", "expected a non-empty array of agents, got " + describe_json_value(agents), name);
@@ -103,7 +107,8 @@ inline PopulationFile read_population_file(const std::filesystem::path& file, co
         const nlohmann::json& v = g[static_cast<std::size_t>(k)];
         const double lo = s.bounds.lower;
         const double hi = s.bounds.upper;
-        const bool ok = v.is_number() && std::isfinite(v.get<double>()) && v.get<double>() >= lo && v.get<double>() <= hi;
+        const bool ok =
+            v.is_number() && std::isfinite(v.get<double>()) && v.get<double>() >= lo && v.get<double>() <= hi;
         if (!ok) {
           throw ConfigError(where + ".genotype[" + std::to_string(k) + "]",
                             "expected a finite number in [" + format_number_brief(lo) + ", " + format_number_brief(hi) +

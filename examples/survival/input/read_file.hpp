@@ -74,7 +74,8 @@ inline std::string read_input_file(const std::filesystem::path& path, const std:
     throw InputError(name + ": is not a regular file (a FIFO, device or socket), expected a " + what);
   }
   if (info.st_size > 0 && static_cast<std::size_t>(info.st_size) > max_bytes) {
-    throw InputError(name + ": expected a " + what + " of at most " + detail::byte_count(max_bytes) + ", got a larger one");
+    throw InputError(name + ": expected a " + what + " of at most " + detail::byte_count(max_bytes) +
+                     ", got a larger one");
   }
   // A regular file: reads block as usual from here on.
   const int flags = ::fcntl(file.fd, F_GETFL);

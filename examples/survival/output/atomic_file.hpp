@@ -60,7 +60,8 @@ inline void sync_folder(const std::filesystem::path& folder) {
   const std::string name = folder.empty() ? std::string(".") : folder.string();
   const int fd = ::open(name.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) {
-    throw OutputError(printable(name, 300) + ": cannot open the folder to flush it (" + detail::errno_text(errno) + ")");
+    throw OutputError(printable(name, 300) + ": cannot open the folder to flush it (" +
+                      detail::errno_text(errno) + ")");
   }
   const int result = ::fsync(fd);
   const int error = errno;

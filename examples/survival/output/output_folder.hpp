@@ -41,8 +41,8 @@ inline bool ends_with(const std::string& s, const std::string& suffix) {
 // Whether `entry` (inside an output folder, `depth` 0 at its top) is a file an embevo program or script writes.
 inline bool is_known_output(const std::filesystem::directory_entry& entry, int depth, const std::string& parent) {
   static const std::vector<std::string> files = {
-      "config.json",  "job.json", "sweep.json", "generations.csv",   "summary.json",       "transfer.csv", "transfer_summary.json",
-      "bounds.csv",   "bounds_summary.json", "learning_curve.csv", "scene.json"};
+      "config.json", "job.json", "sweep.json", "generations.csv", "summary.json", "transfer.csv",
+      "transfer_summary.json", "bounds.csv", "bounds_summary.json", "learning_curve.csv", "scene.json"};
   const std::string name = entry.path().filename().string();
   std::error_code error;
   const bool folder = entry.is_directory(error) && !entry.is_symlink(error);
@@ -92,7 +92,9 @@ inline std::string first_foreign_entry(const std::filesystem::path& folder) {
 inline std::string some_entries(const std::filesystem::path& folder) {
   std::vector<std::string> names;
   std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) names.push_back(entry.path().filename().string());
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+    names.push_back(entry.path().filename().string());
+  }
   std::sort(names.begin(), names.end());
   std::string shown;
   for (std::size_t i = 0; i < names.size() && i < 3; ++i) shown += (i ? ", " : "") + printable(names[i], 40);
@@ -141,7 +143,8 @@ class OutputFolder {
   // Creates `path` (with its parents), or with ExistingOutput::replace empties it, and locks it. Throws InputError
   // when the folder cannot be used as asked (check_output_folder's reasons, or another program holds it) and
   // OutputError when it cannot be created.
-  static OutputFolder open(const std::filesystem::path& path, ExistingOutput policy, const std::string& flag = "--out") {
+  static OutputFolder open(const std::filesystem::path& path, ExistingOutput policy,
+                           const std::string& flag = "--out") {
     check_output_folder(path, policy, flag);
     const std::string shown = printable(path.string(), 300);
     std::error_code error;
@@ -149,7 +152,9 @@ class OutputFolder {
     if (error) throw OutputError(shown + ": cannot create the output folder (" + error.message() + ")");
     if (created) sync_folder(path.parent_path());
     OutputFolder folder(path, ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-    if (folder.fd_ < 0) throw OutputError(shown + ": cannot open the output folder (" + detail::errno_text(errno) + ")");
+    if (folder.fd_ < 0) {
+      throw OutputError(shown + ": cannot open the output folder (" + detail::errno_text(errno) + ")");
+    }
     if (::flock(folder.fd_, LOCK_EX | LOCK_NB) != 0) {
       throw InputError(shown + ": expected an output folder no other job is writing, but another program holds it");
     }
@@ -213,11 +218,14 @@ class FolderReadLock {
     if (path.empty()) throw InputError("expected a folder name, got an empty string");
     std::error_code error;
     if (!std::filesystem::is_directory(path, error)) {
-      throw InputError(shown + (std::filesystem::exists(path, error) ? ": is not a folder, expected a folder"
-                                                                     : ": expected a folder, but there is no such folder"));
+      throw InputError(shown + (std::filesystem::exists(path, error)
+                                    ? ": is not a folder, expected a folder"
+                                    : ": expected a folder, but there is no such folder"));
     }
     fd_ = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd_ < 0) throw InputError(shown + ": expected a readable folder, cannot open it (" + detail::errno_text(errno) + ")");
+    if (fd_ < 0) {
+      throw InputError(shown + ": expected a readable folder, cannot open it (" + detail::errno_text(errno) + ")");
+    }
     if (::flock(fd_, LOCK_SH | LOCK_NB) != 0) {
       ::close(fd_);
       fd_ = -1;

@@ -43,8 +43,9 @@ class EvolutionReplay {
       : request_(request),
         num_robots_(config.robots),
         recorder_(config, survival::paper_genotype_layout(config.genotype),
-                  request.stretch.kind == ReplayStretch::Kind::last_steps ? static_cast<std::size_t>(request.stretch.steps)
-                                                                          : 0) {}
+                  request.stretch.kind == ReplayStretch::Kind::last_steps
+                      ? static_cast<std::size_t>(request.stretch.steps)
+                      : 0) {}
 
   // Before every run_step(): who controls each robot, and whether the step is in the stretch.
   template <class Evolution>

@@ -247,14 +247,16 @@ inline nlohmann::ordered_json events_json(const ReplayEvents& e) {
   h["frame_bytes"] = frame_bytes;
   h["robot_bytes"] = kReplayRobotBytes;
   auto& fields = h["robot_fields"] = nlohmann::ordered_json::array();
-  for (const ReplayField& f : kRobotFields) fields.push_back({{"name", f.name}, {"offset", f.offset}, {"type", f.type}});
+  for (const ReplayField& f : kRobotFields) {
+    fields.push_back({{"name", f.name}, {"offset", f.offset}, {"type", f.type}});
+  }
   h["potential_grid"] = {{"angle_points", kPotentialAnglePoints}, {"distance_points", kPotentialDistancePoints},
                          {"specials", kPotentialSpecials}, {"values", kPotentialValues}};
   auto& lifetimes = h["lifetimes"] = nlohmann::ordered_json::array();
   for (const ReplayLifetime& l : d.lifetimes) {
     if (l.potential.size() != static_cast<std::size_t>(kPotentialValues)) {
-      throw ReplayError("replay: a lifetime has " + std::to_string(l.potential.size()) + " potential values, expected " +
-                        std::to_string(kPotentialValues));
+      throw ReplayError("replay: a lifetime has " + std::to_string(l.potential.size()) +
+                        " potential values, expected " + std::to_string(kPotentialValues));
     }
     lifetimes.push_back({{"robot", l.robot}, {"agent", l.agent}, {"generation", l.generation}, {"alpha", l.alpha},
                          {"gamma", l.gamma}, {"lambda", l.lambda}, {"tau", l.tau}, {"w", l.w}});
@@ -285,7 +287,8 @@ inline nlohmann::ordered_json events_json(const ReplayEvents& e) {
       const ReplayRobot& x = d.robot(f, r);
       for (const float v : {x.x, x.y, x.heading, x.energy}) w.f32(v);
       w.u32(x.lifetime);
-      for (const std::uint8_t v : {x.flags, x.action, x.round, static_cast<std::uint8_t>(x.partner), x.sightings, x.state}) {
+      for (const std::uint8_t v :
+           {x.flags, x.action, x.round, static_cast<std::uint8_t>(x.partner), x.sightings, x.state}) {
         w.u8(v);
       }
       w.u16(x.time_sharing);
@@ -328,7 +331,8 @@ inline nlohmann::ordered_json events_json(const ReplayEvents& e) {
     frames = h.at("frames").get<std::size_t>();
     d.robots = h.at("robots").get<int>();
     d.batteries = h.at("batteries").get<int>();
-    if (d.robots < 1 || d.batteries < 0 || h.at("frame_bytes").get<int>() != replay_frame_bytes(d.robots, d.batteries) ||
+    if (d.robots < 1 || d.batteries < 0 ||
+        h.at("frame_bytes").get<int>() != replay_frame_bytes(d.robots, d.batteries) ||
         h.at("robot_bytes").get<int>() != kReplayRobotBytes ||
         h.at("potential_grid").at("values").get<int>() != kPotentialValues) {
       throw ReplayError("replay header: sizes do not match version " + std::to_string(kReplayVersion));

@@ -2,8 +2,8 @@
 // robot's pose, its controller (which lifetime, round and time-sharing, energy, module, action, death,
 // reproductive mating), its tail LED, magnet and mating invitation, its captures and mating partner, what its
 // camera reports, the state s' of the module that ran with its potential Phi(s') (Eq. 9), and the battery packs.
-// It reads the world (and its arena) only through their public const accessors; who controlled which robot comes from the run
-// loop (ReplayController), since only the scheduler (Algorithm 1) or a test lifetime's loop knows it.
+// It reads the world (and its arena) only through their public const accessors; who controlled which robot comes from
+// the run loop (ReplayController), since only the scheduler (Algorithm 1) or a test lifetime's loop knows it.
 //
 // Every lifetime seen gets its metaparameters, selector weights and its two potentials on a grid of states
 // (kPotentialAnglePoints x kPotentialDistancePoints, per selector, plus the special states), evaluated here by
@@ -288,7 +288,8 @@ class ReplayRecorder {
         for (int i = 0; i < kPotentialAnglePoints; ++i) {
           const double x0 = static_cast<double>(i) / (kPotentialAnglePoints - 1);
           const double x1 = static_cast<double>(j) / (kPotentialDistancePoints - 1);
-          out.potential.push_back(static_cast<float>(phi(p, embevo::FeatureState<2>::continuous({x0, x1}, selector), v)));
+          out.potential.push_back(
+              static_cast<float>(phi(p, embevo::FeatureState<2>::continuous({x0, x1}, selector), v)));
         }
       }
     };

@@ -106,8 +106,9 @@ inline void check_replay_request(ReplayRequest& r, const SurvivalConfig& config,
       run_schemes += (run_schemes.empty() ? "" : " or ") + s;
     }
     if (!runs_it) {
-      throw ConfigError("--record-selection", "expected a scheme the program runs (" + run_schemes + "; see --selection), got " +
-                                                  r.selection);
+      throw ConfigError("--record-selection",
+                        "expected a scheme the program runs (" + run_schemes + "; see --selection), got " +
+                            r.selection);
     }
   }
   ReplayStretch& s = r.stretch;
@@ -216,7 +217,8 @@ inline nlohmann::ordered_json stretch_json(const ReplayStretch& s) {
     case ReplayStretch::Kind::last_steps:
       return {{"kind", "last_steps"}, {"steps", s.steps}};
     case ReplayStretch::Kind::generation:
-      return {{"kind", "generation"}, {"generation", s.generation}, {"robot", s.robot}, {"time_sharing", s.time_sharing}};
+      return {{"kind", "generation"}, {"generation", s.generation}, {"robot", s.robot},
+              {"time_sharing", s.time_sharing}};
     case ReplayStretch::Kind::lifetime:
       return {{"kind", "lifetime"}, {"generation", s.generation}, {"robot", s.robot}, {"agent", s.agent}};
   }

@@ -75,7 +75,8 @@ class SurvivalWorld {
   // Every agent starts alike, whichever robot it belongs to.
   [[nodiscard]] Agent make_agent(embevo::AgentId /*id*/) const {
     Agent agent(ForagingLearner(foraging_coder_.num_features(), traces_),
-                MatingLearner(mating_coder_.num_features(), traces_), MatingCooldown(config_.task.mating_cooldown_steps));
+                MatingLearner(mating_coder_.num_features(), traces_),
+                MatingCooldown(config_.task.mating_cooldown_steps));
     agent.shaping = config_.learning.shaping;
     for_each_learner(agent, [&](auto& learner) { learner.set_step_divisor(config_.learning.step_divisor); });
     return agent;

@@ -365,7 +365,8 @@ TEST_CASE("captures with the headings' (cos, sin) given are the same as from the
     park_all(given);
     for (int j = 0; j < 4; ++j) {
       const Vec2 jaw = jaw_of(robots[static_cast<std::size_t>(j)]);
-      given.set_position(j, jaw + Vec2{embevo::uniform_real(scenes, -0.06, 0.06), embevo::uniform_real(scenes, -0.06, 0.06)});
+      given.set_position(j, jaw + Vec2{embevo::uniform_real(scenes, -0.06, 0.06),
+                                       embevo::uniform_real(scenes, -0.06, 0.06)});
     }
     BatteryField computed = given;
     const std::array<std::uint8_t, 4> magnet{1, 1, 0, 1};

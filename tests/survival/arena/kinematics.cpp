@@ -107,7 +107,8 @@ TEST_CASE("driving backwards") {
 
 TEST_CASE("a partial step is the point of the arc reached at f dt") {
   // Half of the (167, 250) step: dtheta = 0.083 rad,
-  //   x = R sin(0.083) = 0.301446 * 0.082905 = 0.0249913 m,  y = R (1 - cos(0.083)) = 0.301446 * 0.0034425 = 0.0010377 m.
+  //   x = R sin(0.083) = 0.301446 * 0.082905 = 0.0249913 m,
+  //   y = R (1 - cos(0.083)) = 0.301446 * 0.0034425 = 0.0010377 m.
   const Pose start{{0, 0}, 0};
   const Pose half = integrate_differential_drive_fraction(start, {167, 250}, kWheelBase, kStep, 0.5);
   CHECK(half.position.x == Approx(0.0249913).margin(1e-7));

@@ -124,7 +124,9 @@ TEST_CASE("mating: a robot that is not receptive neither answers nor initiates")
 }
 
 TEST_CASE("mating: two robots initiating towards each other make one mating") {
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) CHECK(resolve(still({a, b}, {1, 1}, {1, 1}), seed) == Partners{1, 0});
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    CHECK(resolve(still({a, b}, {1, 1}, {1, 1}), seed) == Partners{1, 0});
+  }
 }
 
 TEST_CASE("mating: the range rule, port to port") {

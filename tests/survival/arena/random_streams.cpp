@@ -68,12 +68,15 @@ TEST_CASE("the known collision: an arena and a scheduler given the same seed sha
   // Documented in random_streams.hpp and docs/random.md; the programs avoid it by giving the world and the
   // scheduler different seeds (world_seed, evolution_seed), which never share an engine here.
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    for (int r = 0; r < 4; ++r) CHECK(survival::arena_robot_seed(seed, r) == embevo::evolution_streams::robot_seed(seed, r));
+    for (int r = 0; r < 4; ++r) {
+      CHECK(survival::arena_robot_seed(seed, r) == embevo::evolution_streams::robot_seed(seed, r));
+    }
   }
   const std::uint64_t run = survival::run_seed(1, 0);
   const std::uint64_t world = survival::world_seed(run);
   const std::uint64_t scheduler = survival::evolution_seed(run);
-  std::set<std::uint64_t> engines{survival::arena_layout_seed(world), embevo::evolution_streams::global_seed(scheduler)};
+  std::set<std::uint64_t> engines{survival::arena_layout_seed(world),
+                                  embevo::evolution_streams::global_seed(scheduler)};
   for (int r = 0; r < 4; ++r) {
     engines.insert(survival::arena_robot_seed(world, r));
     engines.insert(embevo::evolution_streams::robot_seed(scheduler, r));

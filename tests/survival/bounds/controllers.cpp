@@ -31,7 +31,9 @@ SurvivalConfig exact(int robots) {
 
 // Every pack but the first `keep` in a row along the top wall, far from the scenes below.
 void park(Arena& arena, int keep) {
-  for (int k = keep; k < arena.batteries().count(); ++k) arena.mutable_batteries().set_position(k, {0.1 + 0.1 * k, 2.45});
+  for (int k = keep; k < arena.batteries().count(); ++k) {
+    arena.mutable_batteries().set_position(k, {0.1 + 0.1 * k, 2.45});
+  }
 }
 
 // Runs robot 0 under `ctl` (the others stand still) until it captures; returns the step of the capture, or -1.

@@ -60,7 +60,8 @@ TEST_CASE("ConfigBinder: read, write and document the same keys", "[config_binde
   json j;
   auto writer = ConfigBinder::writer(j);
   describe_small(writer, s);
-  CHECK(j == json::parse(R"({"s": {"n": 3, "x": 0.5, "b": false, "c": "one", "pair": [1.0, 2.0], "angle_deg": 30.0}})"));
+  CHECK(j ==
+        json::parse(R"({"s": {"n": 3, "x": 0.5, "b": false, "c": "one", "pair": [1.0, 2.0], "angle_deg": 30.0}})"));
 
   Small t;
   t.n = 1;
@@ -103,10 +104,13 @@ TEST_CASE("ConfigBinder: rejections say what was expected and describe what was 
   CHECK(read_error(json::parse(R"({"s": {"n": -9223372036854775808}})")) ==
         "s.n: expected an integer in [1, 9], got -9223372036854775808");
   CHECK(read_error(json::parse(R"({"s": {"x": 0}})")) == "s.x: expected a number in (0, 1], got 0");
-  CHECK(read_error(json::parse(R"({"s": {"x": [1, [2]]}})")) == "s.x: expected a number in (0, 1], got an array of 2 elements");
-  CHECK(read_error(json::parse(R"({"s": {"x": {"deep": {"er": 1}}}})")) == "s.x: expected a number in (0, 1], got an object");
+  CHECK(read_error(json::parse(R"({"s": {"x": [1, [2]]}})")) ==
+        "s.x: expected a number in (0, 1], got an array of 2 elements");
+  CHECK(read_error(json::parse(R"({"s": {"x": {"deep": {"er": 1}}}})")) ==
+        "s.x: expected a number in (0, 1], got an object");
   CHECK(read_error(json::parse(R"({"s": {"b": null}})")) == "s.b: expected true or false, got null");
-  CHECK(read_error(json::parse(R"({"s": {"c": "three"}})")) == "s.c: expected one of \"one\", \"two\", got the string \"three\"");
+  CHECK(read_error(json::parse(R"({"s": {"c": "three"}})")) ==
+        "s.c: expected one of \"one\", \"two\", got the string \"three\"");
   CHECK(read_error(json::parse(R"({"s": {"pair": [1, 7]}})")) == "s.pair[1]: expected a number in [-5, 5], got 7");
   CHECK(read_error(json::parse(R"({"s": []})")) == "s: expected an object, got an empty array");
   CHECK(read_error(json::parse(R"({"s": {"nn": 1}})")) ==
@@ -121,7 +125,8 @@ TEST_CASE("ConfigBinder: rejections say what was expected and describe what was 
   CHECK_THAT(read_error(json::parse(R"({"s": {"": 1}})")), Catch::StartsWith("s.\"\": unknown key"));
   CHECK_THAT(read_error(json::parse(R"({"": 1})")), Catch::StartsWith("\"\": unknown key"));
   // A value built in code can hold what JSON text cannot: NaN, infinities, subnormals.
-  CHECK(read_error(json{{"s", {{"x", std::numeric_limits<double>::quiet_NaN()}}}}) == "s.x: expected a number in (0, 1], got nan");
+  CHECK(read_error(json{{"s", {{"x", std::numeric_limits<double>::quiet_NaN()}}}}) ==
+        "s.x: expected a number in (0, 1], got nan");
   CHECK(read_error(json{{"s", {{"x", 4e-320}}}}) == "s.x: expected a number in (0, 1], got 4e-320");
   CHECK(read_error(json{{"s", {{"pair", {-std::numeric_limits<double>::infinity(), 0.0}}}}}) ==
         "s.pair[0]: expected a number in [-5, 5], got -inf");

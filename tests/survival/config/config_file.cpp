@@ -1,9 +1,9 @@
 // Config files (examples/survival/config/config_file.hpp): the file front end of SurvivalConfig, and the seeded
-// generator of malformed configs (tests/support/malformed_configs.hpp) covering every key — wrong types, missing and unknown keys, NaN, +-Infinity,
-// 1e400, subnormals, negative and zero values, values out of range, bad combinations, duplicate keys, truncated
-// and non-UTF-8 text, deep nesting, garbage — plus files that are not files (a folder, a FIFO, a device, an
-// unreadable or oversized file). Over all of them (tests/support/config_oracle.hpp): no crash, no hang, no
-// invalid value accepted, every rejection one line naming the file and the key and what was expected.
+// generator of malformed configs (tests/support/malformed_configs.hpp) covering every key — wrong types, missing and
+// unknown keys, NaN, +-Infinity, 1e400, subnormals, negative and zero values, values out of range, bad combinations,
+// duplicate keys, truncated and non-UTF-8 text, deep nesting, garbage — plus files that are not files (a folder, a
+// FIFO, a device, an unreadable or oversized file). Over all of them (tests/support/config_oracle.hpp): no crash, no
+// hang, no invalid value accepted, every rejection one line naming the file and the key and what was expected.
 #include "survival/config/config_file.hpp"
 
 #include "survival/config/config_binder.hpp"
@@ -73,9 +73,12 @@ TEST_CASE("merge_config_file: errors are one line starting with the file's name"
     CHECK_THAT(m, Catch::StartsWith(f + ": ") && Catch::Contains(expected));
   };
   check("unknown.json", R"({"vision": {"fov": 70}})", "vision.fov: unknown key");
-  check("type.json", R"({"run": {"threads": "many"}})", "run.threads: expected an integer in [1, 1024], got the string \"many\"");
-  check("range.json", R"({"evolution": {"elite_fraction": -0.1}})", "evolution.elite_fraction: expected a number in [0, 1]");
-  check("malformed.json", "{\n  \"robots\": 4,\n  \"vision\": {\n}\n", "expected valid JSON, got a syntax error at line");
+  check("type.json", R"({"run": {"threads": "many"}})",
+        "run.threads: expected an integer in [1, 1024], got the string \"many\"");
+  check("range.json", R"({"evolution": {"elite_fraction": -0.1}})",
+        "evolution.elite_fraction: expected a number in [0, 1]");
+  check("malformed.json", "{\n  \"robots\": 4,\n  \"vision\": {\n}\n",
+        "expected valid JSON, got a syntax error at line");
   check("array.json", "[1, 2]", "expected a JSON object at the top level, got an array of 2 elements");
   check("empty.json", "", "the file is empty, expected a JSON object");
   check("duplicate.json", R"({"robots": 2, "robots": 3})", "robots: duplicate key");
@@ -89,7 +92,8 @@ TEST_CASE("merge_config_file: errors are one line starting with the file's name"
 TEST_CASE("load_config_file: the rules between keys name the file too", "[config_file]") {
   const embevo_test::ScratchDir dir("config-file-rules");
   const std::string f = dir.file("energy.json", R"({"evolution": {"initial_energy": 600}})");
-  CHECK_THROWS_WITH(load_config_file(f), f + ": evolution.initial_energy: expected at most evolution.max_energy (500), got 600");
+  CHECK_THROWS_WITH(load_config_file(f),
+                    f + ": evolution.initial_energy: expected at most evolution.max_energy (500), got 600");
   const std::string g = dir.file("ok.json", R"({"evolution": {"initial_energy": 300}})");
   CHECK(load_config_file(g).evolution.initial_energy == 300.0);
 }
@@ -122,7 +126,8 @@ void judge(const Case& c, const std::string& label, Tally& tally, bool run) {
   if (c.expect == Expect::reject) ++tally.must_reject;
   const auto fail = [&](const std::string& why) {
     if (tally.failures.size() < 30) {
-      tally.failures.push_back(c.kind + ": " + why + " | input: " + printable(c.text, 160) + " | message: " + o.message);
+      tally.failures.push_back(c.kind + ": " + why + " | input: " + printable(c.text, 160) + " | message: " +
+                               o.message);
     } else {
       tally.failures.push_back("");
     }
@@ -157,8 +162,9 @@ TEST_CASE("malformed configs: at least 10000, covering every key; none crashes, 
   for (const auto& e : keys.entries()) {
     if (e.section()) continue;
     const bool covered = std::any_of(cases.begin(), cases.end(), [&](const Case& c) {
-      return c.kind == "out of range" || c.kind == "wrong type" ? std::find(c.keys.begin(), c.keys.end(), e.key) != c.keys.end()
-                                                                : false;
+      return c.kind == "out of range" || c.kind == "wrong type"
+                 ? std::find(c.keys.begin(), c.keys.end(), e.key) != c.keys.end()
+                 : false;
     });
     INFO(e.key);
     CHECK(covered);

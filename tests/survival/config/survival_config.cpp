@@ -384,7 +384,8 @@ TEST_CASE("SurvivalConfig: every bad value is one line naming the key", "[surviv
     CHECK_THAT(message, Catch::Contains(expected));
   };
   SECTION("unknown keys, with the full path") {
-    check(R"({"vision": {"fov": 70}})", "vision.fov: unknown key", "expected one of the keys in vision (angle_noise_sd_deg");
+    check(R"({"vision": {"fov": 70}})", "vision.fov: unknown key",
+          "expected one of the keys in vision (angle_noise_sd_deg");
     check(R"({"robts": 4})", "robts: unknown key", "(did you mean \"robots\"?");
     check(R"({"vision": {"edge_rang": 4}})", "vision.edge_rang", "did you mean \"vision.edge_range\"?");
     check(R"({"evolution": {"agents": 4}})", "evolution.agents: unknown key", "agents_per_robot");  // the known keys

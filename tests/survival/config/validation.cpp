@@ -144,7 +144,8 @@ TEST_CASE("validate: the body's points, the wheel base and the arena", "[validat
   c.robot.wheel_base = 0.22;  // = the diameter: allowed
   CHECK(error_of(c).empty());
   c.robot.wheel_base = 0.23;
-  CHECK(error_of(c) == "robot.wheel_base: expected at most the body's diameter (2 x robot.body_radius = 0.22 m), got 0.23");
+  CHECK(error_of(c) ==
+        "robot.wheel_base: expected at most the body's diameter (2 x robot.body_radius = 0.22 m), got 0.23");
   c = SurvivalConfig{};
   c.arena.width = 0.2;
   c.batteries.wall_margin = 0.0;

@@ -79,7 +79,8 @@ TEST_CASE("command line: a config file's keys win over the flags' defaults; flag
   }
   SECTION("flags given override the file, whatever their order") {
     const Parsed p = parse("survival", {"--generations", "7", "--config", file, "--seed", "9", "--threads", "2",
-                                        "--save-every", "0", "--selection", "both", "--out", "dir", "--quiet", "--force"});
+                                        "--save-every", "0", "--selection", "both", "--out", "dir", "--quiet",
+                                        "--force"});
     REQUIRE(p.error.empty());
     CHECK(p.config.evolution.generations == 7);
     CHECK(p.config.evolution.num_virtual_agents == 9);  // the file
@@ -156,8 +157,9 @@ TEST_CASE("command line: a rule broken by a flag names the flag", "[command_line
   const Parsed p = parse("survival", {"--config", file, "--agents", "5"});
   CHECK_THAT(p.error, Catch::StartsWith(file + ": evolution.tournament_size: expected at most the population"));
   const Parsed q = parse("survival", {"--runs", "10000", "--generations", "1000000", "--agents", "1000"});
-  CHECK(q.error == "evolution.generations: expected at most 2^53 agent-steps in all (run.runs x evolution.generations x "
-                   "robots x evolution.agents_per_robot x the lifetime), got 4.8e+16 (set by --generations)");
+  CHECK(q.error ==
+        "evolution.generations: expected at most 2^53 agent-steps in all (run.runs x evolution.generations x "
+        "robots x evolution.agents_per_robot x the lifetime), got 4.8e+16 (set by --generations)");
   const Parsed r = parse("survival", {"--config", dir.file("bad.json", R"({"robots": 99})")});
   CHECK_THAT(r.error, Catch::EndsWith("bad.json: robots: expected an integer in [1, 16], got 99"));
 }

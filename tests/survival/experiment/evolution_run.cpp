@@ -266,7 +266,8 @@ TEST_CASE("run_jobs: results in (selection, run) order and identical for 1 and 2
   CHECK(jobs[2].run == 0);
 
   std::vector<std::pair<std::string, int>> done;
-  const auto one = run_jobs(jobs, 1, true, [&](const RunJob&, const RunResult& r) { done.emplace_back(r.selection, r.run); });
+  const auto one = run_jobs(jobs, 1, true,
+                            [&](const RunJob&, const RunResult& r) { done.emplace_back(r.selection, r.run); });
   CHECK(done.size() == 4);
   const auto two = run_jobs(jobs, 2, true, nullptr);
   const auto many = run_jobs(jobs, 8, true, nullptr);  // more threads than jobs
@@ -323,7 +324,8 @@ TEST_CASE("run_evolution: a run resumed from its checkpoint at any generation en
     const SurvivalConfig config = checkpointed_config(selection);
     const RunResult whole = run_evolution(config, 1);
     std::vector<std::pair<int, std::string>> saved;
-    RunCheckpoints every{1, [&](int generation, const std::string& state) { saved.emplace_back(generation, state); }, ""};
+    RunCheckpoints every{
+        1, [&](int generation, const std::string& state) { saved.emplace_back(generation, state); }, ""};
     const RunResult checkpointed = run_evolution(config, 1, nullptr, {}, nullptr, &every);
     CHECK(same(checkpointed, whole));  // checkpoints change nothing
     CHECK(checkpointed.final_population == whole.final_population);

@@ -1,6 +1,6 @@
 // The files a survival run writes (examples/survival/experiment/outputs.hpp; formats in docs/OUTPUTS.md):
-// generations.csv, populations/*.json (and reading them back), runs/*.csv and runs/*.json, config.json. The file writer itself is tested in
-// tests/survival/output/atomic_file.cpp.
+// generations.csv, populations/*.json (and reading them back), runs/*.csv and runs/*.json, config.json. The file writer
+// itself is tested in tests/survival/output/atomic_file.cpp.
 #include "survival/experiment/outputs.hpp"
 
 #include "survival/config/config_binder.hpp"

@@ -59,7 +59,8 @@ TEST_CASE("sweep file: malformed sweeps name the file and the key", "[sweep_file
   CHECK_THAT(refused("["), Catch::StartsWith("s.json"));
   CHECK_THAT(refused("[]"), Catch::Contains("expected a JSON object"));
   CHECK_THAT(refused(R"({"points": [{"name": "a"}], "run": 3})"), Catch::Contains("run: unknown key"));
-  CHECK_THAT(refused(R"({"runs": 0, "points": [{"name": "a"}]})"), Catch::Contains("runs: expected an integer in [1, 10000]"));
+  CHECK_THAT(refused(R"({"runs": 0, "points": [{"name": "a"}]})"),
+             Catch::Contains("runs: expected an integer in [1, 10000]"));
   CHECK_THAT(refused(R"({"runs": 2.5, "points": [{"name": "a"}]})"), Catch::Contains("runs: expected an integer"));
   CHECK_THAT(refused(R"({"points": []})"), Catch::Contains("points: expected an array of 1 to"));
   CHECK_THAT(refused(R"({"runs": 2})"), Catch::Contains("points: expected an array"));
@@ -74,7 +75,8 @@ TEST_CASE("sweep file: malformed sweeps name the file and the key", "[sweep_file
   }
   CHECK_THAT(refused(R"({"points": [{"name": "a"}, {"name": "a"}]})"),
              Catch::Contains("points[1].name: expected a name of its own"));
-  CHECK_THAT(refused(R"({"points": [{"name": "a", "config": 3}]})"), Catch::Contains("points[0].config: expected an object"));
+  CHECK_THAT(refused(R"({"points": [{"name": "a", "config": 3}]})"),
+             Catch::Contains("points[0].config: expected an object"));
   CHECK_THAT(refused(R"({"points": [{"name": "a"}, {"name": "a", "name": "b"}]})"), Catch::Contains("name"));
 
   // The overrides are checked as a --config file: the error names the sweep file, the point and the key.

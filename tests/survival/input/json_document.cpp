@@ -42,7 +42,8 @@ TEST_CASE("parse_json_document: a valid document is the same as nlohmann's parse
 TEST_CASE("parse_json_document: syntax errors give the line and column, not the text", "[json_document]") {
   const std::string m = error_of("{\n  \"robots\": 4,\n  \"vision\": {\n}\n");
   CHECK(one_line(m));
-  CHECK_THAT(m, Catch::Contains("expected valid JSON, got a syntax error at line ") && Catch::Contains("unexpected end of input"));
+  CHECK_THAT(m, Catch::Contains("expected valid JSON, got a syntax error at line ") &&
+                    Catch::Contains("unexpected end of input"));
   // The offending token is never echoed: not a long one, not one with control bytes or invalid UTF-8.
   const std::string secret = "SECRET" + std::string(2000, 'q');
   const std::string n = error_of("{\"a\": " + secret + "}");
@@ -76,7 +77,8 @@ TEST_CASE("parse_json_document: numbers beyond a double, or below its smallest n
           "[json_document]") {
   CHECK(error_of(R"({"arena": {"width": 1e400}})") ==
         "arena.width: expected a number, got 1e400, beyond the range of a double (1.8e308)");
-  CHECK(error_of(R"({"x": [1, -1e999]})") == "x[1]: expected a number, got -1e999, beyond the range of a double (1.8e308)");
+  CHECK(error_of(R"({"x": [1, -1e999]})") ==
+        "x[1]: expected a number, got -1e999, beyond the range of a double (1.8e308)");
   CHECK_THAT(error_of(R"({"g": {"s": 1e-320}})"), Catch::StartsWith("g.s: expected a number, got 1e-320, below the "
                                                                      "smallest normal double"));
   CHECK_THAT(error_of(R"({"g": 1e-400})"), Catch::StartsWith("g: expected a number, got 1e-400, which is too small"));
@@ -114,7 +116,8 @@ TEST_CASE("parse_json_document: nesting is bounded, however deep the file", "[js
     for (int i = 0; i < 100000; ++i) s += "{\"k\":";
     return s;
   }();
-  CHECK_THAT(error_of(objects), Catch::StartsWith("k.k.k.") && Catch::EndsWith("expected at most 32 levels of nesting, got more"));
+  CHECK_THAT(error_of(objects),
+             Catch::StartsWith("k.k.k.") && Catch::EndsWith("expected at most 32 levels of nesting, got more"));
 }
 
 TEST_CASE("parse_json_document: a deep path of long keys keeps its innermost levels within 200 bytes",

@@ -103,5 +103,6 @@ TEST_CASE("read_population_file: every bad value is one line naming the file and
   check("array.json", nlohmann::json::array(), "expected a population file (a JSON object)");
   const std::string truncated = dir.file("truncated.json", base.dump().substr(0, 100));
   CHECK_THAT(error_of(truncated, layout), Catch::Contains("expected valid JSON, got a syntax error"));
-  CHECK_THAT(error_of((dir.path / "missing.json").string(), layout), Catch::Contains("expected a population file, but there is no such file"));
+  CHECK_THAT(error_of((dir.path / "missing.json").string(), layout),
+             Catch::Contains("expected a population file, but there is no such file"));
 }

@@ -46,7 +46,8 @@ TEST_CASE("read_input_file: every failure is one line that names the file", "[re
     const auto p = dir.path / "no_such.json";
     const std::string m = error_of(p);
     CHECK(one_line(m));
-    CHECK_THAT(m, Catch::StartsWith(p.string()) && Catch::Contains("expected a config file, but there is no such file"));
+    CHECK_THAT(m, Catch::StartsWith(p.string()) &&
+                      Catch::Contains("expected a config file, but there is no such file"));
   }
   SECTION("a folder") {
     const std::string m = error_of(dir.path);
@@ -66,7 +67,9 @@ TEST_CASE("read_input_file: every failure is one line that names the file", "[re
   }
   SECTION("larger than the limit, before reading it") {
     const std::string p = dir.file("big.json", std::string(5000, ' '));
-    CHECK_THAT(error_of(p, 4096), Catch::StartsWith(p) && Catch::Contains("expected a config file of at most 4096 bytes, got a larger one"));
+    CHECK_THAT(error_of(p, 4096),
+               Catch::StartsWith(p) &&
+                   Catch::Contains("expected a config file of at most 4096 bytes, got a larger one"));
     CHECK(read_input_file(p, "file", 5000).size() == 5000);  // the limit itself is allowed
   }
   SECTION("a file whose size the system does not know (procfs) is still bounded") {

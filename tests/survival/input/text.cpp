@@ -21,7 +21,8 @@ TEST_CASE("printable: one line of valid UTF-8, cut short", "[text]") {
   CHECK(printable(std::string("nul\0end", 7)) == "nul\\x00end");
   CHECK(printable("\x7f\x1b[31m") == "\\x7f\\x1b[31m");
   // Well-formed UTF-8 is kept; stray, overlong, surrogate and truncated sequences are escaped byte by byte.
-  CHECK(printable("r\xc3\xa9sultats \xe2\x82\xac \xf0\x9f\x98\x80") == "r\xc3\xa9sultats \xe2\x82\xac \xf0\x9f\x98\x80");
+  CHECK(printable("r\xc3\xa9sultats \xe2\x82\xac \xf0\x9f\x98\x80") ==
+        "r\xc3\xa9sultats \xe2\x82\xac \xf0\x9f\x98\x80");
   CHECK(printable("\xff\xfe") == "\\xff\\xfe");
   CHECK(printable("\xc0\xaf") == "\\xc0\\xaf");          // overlong '/'
   CHECK(printable("\xed\xa0\x80") == "\\xed\\xa0\\x80");  // U+D800

@@ -86,7 +86,8 @@ TEST_CASE("OutputFolder: a folder that holds files is refused, naming what it ho
 TEST_CASE("OutputFolder: not a folder, an empty name", "[output_folder]") {
   const embevo_test::ScratchDir dir("out-file");
   const std::string file = dir.file("plain", "x");
-  CHECK_THAT(error_of(file, ExistingOutput::replace), Catch::EndsWith("exists and is not a folder, expected a folder for --out"));
+  CHECK_THAT(error_of(file, ExistingOutput::replace),
+             Catch::EndsWith("exists and is not a folder, expected a folder for --out"));
   CHECK_THAT(error_of("", ExistingOutput::refuse), Catch::Contains("--out: expected a folder name"));
   CHECK_THROWS_AS(OutputFolder::open(std::filesystem::path(file) / "below", ExistingOutput::refuse), OutputError);
 }
@@ -122,7 +123,8 @@ TEST_CASE("OutputFolder: one job at a time per folder; readers wait for the writ
 
 TEST_CASE("FolderReadLock: a missing folder or a file is refused", "[output_folder]") {
   const embevo_test::ScratchDir dir("read-lock");
-  CHECK_THROWS_WITH(FolderReadLock(dir.path / "missing"), Catch::EndsWith("expected a folder, but there is no such folder"));
+  CHECK_THROWS_WITH(FolderReadLock(dir.path / "missing"),
+                    Catch::EndsWith("expected a folder, but there is no such folder"));
   CHECK_THROWS_WITH(FolderReadLock(dir.file("f", "")), Catch::EndsWith("is not a folder, expected a folder"));
   CHECK_NOTHROW(FolderReadLock(dir.path));
 }

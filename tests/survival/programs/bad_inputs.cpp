@@ -85,8 +85,8 @@ Outcome run(const std::string& program, const std::vector<std::string>& args, co
 }
 
 // "" when the outcome is a proper rejection by `program` naming `names`, with nothing left in `cwd` but `keep`.
-std::string judge(const std::string& program, const Outcome& o, const std::string& names, const std::filesystem::path& cwd,
-                  std::size_t keep) {
+std::string judge(const std::string& program, const Outcome& o, const std::string& names,
+                  const std::filesystem::path& cwd, std::size_t keep) {
   if (o.exit_code != 2) return "exit code " + std::to_string(o.exit_code) + " (expected 2): " + o.stderr_text;
   std::string line = o.stderr_text;
   if (line.empty() || line.back() != '\n') return "stderr does not end with a newline: " + line;
@@ -141,7 +141,8 @@ TEST_CASE("programs: a sample of the generated malformed configs exit 2 with one
   // The four programs that read a config, in turn; each case's own flaw must be what stops them.
   const std::vector<std::pair<std::string, std::vector<std::string>>> programs = {
       {"survival", {"--config", "c.json", "--generations", "1", "--out", "out", "--quiet"}},
-      {"transfer", {"--config", "c.json", "--phase1", "1", "--phase2", "1", "--trials", "1", "--out", "out", "--quiet"}},
+      {"transfer",
+       {"--config", "c.json", "--phase1", "1", "--phase2", "1", "--trials", "1", "--out", "out", "--quiet"}},
       {"bounds", {"--config", "c.json", "--lifetimes", "1", "--out", "out", "--quiet"}},
       {"scene", {"--config", "c.json", "--steps", "1", "--file", "scene.json"}},
   };
@@ -181,7 +182,8 @@ TEST_CASE("programs: bad config files, folders and outputs exit 2 with one line 
   const std::vector<FileCase> configs = {
       {R"({"arena": {"capture_distance": 1}})", "arena.capture_distance"},
       {R"({"genotype": {"weight_init_stddev": 1e-320}})", "genotype.weight_init_stddev"},
-      {R"({"evolution": {"initial_energy": 600}})", "evolution.initial_energy: expected at most evolution.max_energy (500)"},
+      {R"({"evolution": {"initial_energy": 600}})",
+       "evolution.initial_energy: expected at most evolution.max_energy (500)"},
       {R"({"learning": {"greedy_threshold": 0}})", "learning.greedy_threshold"},
       {R"({"robot": {"camera": [5, 0]}})", "robot.camera"},
       {R"({"robot": {"wheel_base": 10}})", "robot.wheel_base"},
@@ -212,7 +214,8 @@ TEST_CASE("programs: bad config files, folders and outputs exit 2 with one line 
   for (std::size_t i = 0; i < configs.size(); ++i) {
     (void)dir.file("c.json", configs[i].text);
     check("survival", {"--config", "c.json", "--generations", "1", "--out", "out", "--quiet"}, configs[i].names, 1);
-    check("transfer", {"--config", "c.json", "--phase1", "1", "--phase2", "1", "--trials", "1", "--out", "out", "--quiet"},
+    check("transfer",
+          {"--config", "c.json", "--phase1", "1", "--phase2", "1", "--trials", "1", "--out", "out", "--quiet"},
           configs[i].names, 1);
     check("scene", {"--config", "c.json", "--steps", "1", "--file", "scene.json"}, configs[i].names, 1);
     check("bounds", {"--config", "c.json", "--lifetimes", "1", "--out", "out", "--quiet"}, configs[i].names, 1);
@@ -231,7 +234,8 @@ TEST_CASE("programs: bad config files, folders and outputs exit 2 with one line 
   // A non-empty --out is refused and left alone; --force refuses a folder that holds other files.
   std::filesystem::create_directory(dir.path / "used");
   (void)dir.file("used/config.json", "{}");
-  check("survival", {"--generations", "1", "--agents", "1", "--out", "used"}, "used: expected a new or empty output folder", 1);
+  check("survival", {"--generations", "1", "--agents", "1", "--out", "used"},
+        "used: expected a new or empty output folder", 1);
   check("bounds", {"--lifetimes", "1", "--out", "used"}, "used: expected a new or empty output folder", 1);
   check("transfer", {"--phase1", "1", "--phase2", "1", "--trials", "1", "--agents", "2", "--out", "used"},
         "used: expected a new or empty output folder", 1);

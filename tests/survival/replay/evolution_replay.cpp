@@ -175,7 +175,8 @@ TEST_CASE("a whole recorded run holds what the scheduler counted") {
       repro += (x->flags & replay_flag::reproductive) != 0 ? 1 : 0;
       died += (x->flags & replay_flag::death) != 0 ? 1 : 0;
       // UpdateEnergy (Algorithm 2 line 13): -1 per step, +100 per capture, at most E_max.
-      energy = std::min(energy - c.task.energy_per_step + (captured ? c.task.battery_energy : 0.0), c.evolution.max_energy);
+      energy = std::min(energy - c.task.energy_per_step + (captured ? c.task.battery_energy : 0.0),
+                        c.evolution.max_energy);
       CHECK(x->energy == static_cast<float>(energy));
       CHECK(x->round >= 1);
       CHECK(x->round <= c.evolution.num_time_sharings);
@@ -348,7 +349,8 @@ TEST_CASE("run_evolution with a replay: the same results as without, and the rep
   CHECK(a == b);
   REQUIRE(plain.populations.size() == recorded.populations.size());
   for (std::size_t k = 0; k < plain.populations.size(); ++k) {
-    CHECK(population_json(plain.populations[k], plain, layout) == population_json(recorded.populations[k], recorded, layout));
+    CHECK(population_json(plain.populations[k], plain, layout) ==
+          population_json(recorded.populations[k], recorded, layout));
   }
   // One frame per world step: agent-steps / robots when no robot idles (embodied selection).
   const ReplayData d = replay.recorder().finish();
@@ -360,7 +362,9 @@ TEST_CASE("run_evolution with a replay: the same results as without, and the rep
   for (const AgentSummary& agent : last.agents) {
     for (std::size_t f = d.frames(); f-- > 0;) {
       const ReplayRobot& x = d.robot(f, agent.robot);
-      if (x.lifetime == kIdleLifetime || key_of(d, x) != LifetimeKey{agent.robot, agent.index, last.generation}) continue;
+      if (x.lifetime == kIdleLifetime || key_of(d, x) != LifetimeKey{agent.robot, agent.index, last.generation}) {
+        continue;
+      }
       CHECK(((x.flags & replay_flag::death) != 0) == !agent.survived);
       CHECK(std::isfinite(x.energy));
       ++checked;

@@ -37,7 +37,10 @@ struct Driver {
   std::int64_t steps = 0;
 
   Driver(const SurvivalConfig& c, std::uint64_t seed, std::vector<embevo::Genotype> g)
-      : config(c), layout(survival::paper_genotype_layout(c.genotype)), world(c, layout, seed), genotypes(std::move(g)) {
+      : config(c),
+        layout(survival::paper_genotype_layout(c.genotype)),
+        world(c, layout, seed),
+        genotypes(std::move(g)) {
     for (std::size_t r = 0; r < genotypes.size(); ++r) {  // one agent per robot: agent 0 of robot r
       const embevo::AgentId id{static_cast<int>(r), 0};
       agents.push_back(world.make_agent(id));
@@ -92,7 +95,9 @@ std::vector<embevo::Genotype> evolved_agents(const SurvivalConfig& config) {
   return g;
 }
 
-std::array<float, 2> as_pair(const Sighting& s) { return {static_cast<float>(s.angle), static_cast<float>(s.distance)}; }
+std::array<float, 2> as_pair(const Sighting& s) {
+  return {static_cast<float>(s.angle), static_cast<float>(s.distance)};
+}
 
 }  // namespace
 

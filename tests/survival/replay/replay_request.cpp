@@ -173,9 +173,11 @@ TEST_CASE("bad --record flags: one error naming the flag and what was expected",
   // Each program has its own flags.
   // (CLI11 lists the unexpected arguments, here the value too: "unexpected argument 1 --record-trial: ...")
   CHECK_THAT(s({"--record", f, "--record-trial", "1"}),
-             Catch::StartsWith("unexpected argument") && Catch::EndsWith("--record-trial: expected only the options of --help"));
+             Catch::StartsWith("unexpected argument") &&
+                 Catch::EndsWith("--record-trial: expected only the options of --help"));
   CHECK_THAT(t({"--record", f, "--record-last", "1"}),
-             Catch::StartsWith("unexpected argument") && Catch::EndsWith("--record-last: expected only the options of --help"));
+             Catch::StartsWith("unexpected argument") &&
+                 Catch::EndsWith("--record-last: expected only the options of --help"));
   CHECK(t({"--record", f, "--record-trial", "4"}) ==
         "--record-trial: expected a trial in [0, 3] (--trials is 4), got 4: trial 4 does not exist");
   CHECK(t({"--record", f, "--record-shaping", "yes"}) == "--record-shaping: expected one of on, off, got \"yes\"");
@@ -203,7 +205,8 @@ TEST_CASE("the --record file is checked before anything is written", "[replay_re
   // A folder, the --out folder itself, a path through a file.
   CHECK(s({"--record", dir.path.string()}) ==
         "--record: expected a file name for the replay, got \"" + dir.path.string() + "\", which is a folder");
-  CHECK(s({"--record", out}) == "--record: expected a file for the replay, got \"" + out + "\", the --out folder itself");
+  CHECK(s({"--record", out}) ==
+        "--record: expected a file for the replay, got \"" + out + "\", the --out folder itself");
   CHECK(s({"--record", old + "/x.replay"}) ==
         "--record: expected a file in a folder, but \"" + old + "\" in its path is not a folder");
   CHECK(s({"--record", old + "/a/x.replay"}) ==

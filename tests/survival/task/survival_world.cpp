@@ -87,7 +87,10 @@ struct Driver {
   bool first = true;
 
   Driver(const SurvivalConfig& c, std::uint64_t seed, std::vector<embevo::Genotype> g)
-      : config(c), layout(survival::paper_genotype_layout(c.genotype)), world(c, layout, seed), genotypes(std::move(g)) {
+      : config(c),
+        layout(survival::paper_genotype_layout(c.genotype)),
+        world(c, layout, seed),
+        genotypes(std::move(g)) {
     REQUIRE(static_cast<int>(genotypes.size()) == c.robots);
     for (std::size_t r = 0; r < genotypes.size(); ++r) {
       const embevo::AgentId id{static_cast<int>(r), 0};
