@@ -8,25 +8,14 @@ if(NOT ROOT)
   message(FATAL_ERROR "usage: cmake -DROOT=<source tree> -P check_line_length.cmake")
 endif()
 
-set(max_columns 120)
+include(${CMAKE_CURRENT_LIST_DIR}/text_lines.cmake)  # read_lines
 
-# The lines of a text file as a list; a ';' in the text becomes "<semicolon>" (and '[', ']', '\' become
-# "<lbracket>", "<rbracket>", "<backslash>": a bracket would hide the list's next separators, a backslash ending a
-# line would escape its separator) so that CMake keeps the lines whole. Each placeholder stands for one column.
-function(read_lines path out)
-  file(READ "${path}" text)
-  string(REPLACE "\\" "<backslash>" text "${text}")
-  string(REPLACE ";" "<semicolon>" text "${text}")
-  string(REPLACE "[" "<lbracket>" text "${text}")
-  string(REPLACE "]" "<rbracket>" text "${text}")
-  string(REPLACE "\n" ";" lines "${text}")
-  set(${out} "${lines}" PARENT_SCOPE)
-endfunction()
+set(max_columns 120)
 
 # The columns of a line as read_lines gives it: each placeholder back to one character, then the UTF-8
 # continuation bytes (0x80-0xBF) dropped, so that a multibyte character counts once.
 function(line_columns line out)
-  foreach(mark "<backslash>" "<semicolon>" "<lbracket>" "<rbracket>")
+  foreach(mark ${text_lines_marks})
     string(REPLACE "${mark}" "x" line "${line}")
   endforeach()
   # string(HEX) gives two lower-case hex digits per byte; a continuation byte is 80-bf.

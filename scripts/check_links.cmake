@@ -12,17 +12,9 @@ if(NOT ROOT)
   message(FATAL_ERROR "usage: cmake -DROOT=<source tree> -P check_links.cmake")
 endif()
 
-set(broken 0)
+include(${CMAKE_CURRENT_LIST_DIR}/text_lines.cmake)  # read_lines, restore_line
 
-# The lines of a text file as a list; a ';' in the text becomes "<semicolon>" so that CMake keeps the lines whole.
-function(read_lines path out)
-  file(READ "${path}" text)
-  string(REPLACE ";" "<semicolon>" text "${text}")
-  string(REPLACE "[" "<lbracket>" text "${text}")
-  string(REPLACE "]" "<rbracket>" text "${text}")
-  string(REPLACE "\n" ";" lines "${text}")
-  set(${out} "${lines}" PARENT_SCOPE)
-endfunction()
+set(broken 0)
 
 # The lines of a Markdown page outside its code fences (``` lines), as read_lines gives them.
 function(prose_lines path out)
@@ -43,20 +35,13 @@ function(prose_lines path out)
   set(${out} "${prose}" PARENT_SCOPE)
 endfunction()
 
-function(restore line out)
-  string(REPLACE "<semicolon>" ";" line "${line}")
-  string(REPLACE "<lbracket>" "[" line "${line}")
-  string(REPLACE "<rbracket>" "]" line "${line}")
-  set(${out} "${line}" PARENT_SCOPE)
-endfunction()
-
 # GitHub's anchor of a heading's text.
 function(heading_slug text out)
   string(STRIP "${text}" text)
   string(TOLOWER "${text}" text)
   # Markdown emphasis and code marks, then ASCII and common non-ASCII punctuation and symbols (brackets and
-  # semicolons come escaped by read_lines).
-  foreach(mark "<lbracket>" "<rbracket>" "<semicolon>")
+  # semicolons and backslashes come escaped by read_lines).
+  foreach(mark ${text_lines_marks})
     string(REPLACE "${mark}" "" text "${text}")
   endforeach()
   string(REGEX REPLACE "[`*!\"#$%&'()+,./:<=>?@^{|}~]" "" text "${text}")
@@ -129,7 +114,7 @@ foreach(page IN LISTS pages)
     string(REGEX MATCHALL "<rbracket>\\([^) ]+\\)" links "${line}")
     foreach(link IN LISTS links)
       string(REGEX REPLACE "^<rbracket>\\((.*)\\)$" "\\1" target "${link}")
-      restore("${target}" target)
+      restore_line("${target}" target)
       if(target MATCHES "^[a-zA-Z][a-zA-Z0-9+.-]*:")
         continue()  # https:, mailto:, ...
       endif()
