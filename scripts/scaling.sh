@@ -238,6 +238,9 @@ def inclusive(path):
         for name, key in parts:
             if key in fields[2]:
                 out[name] += int(fields[0].replace(",", ""))
+    for name, key in parts:
+        if out[name] == 0:  # inlined or renamed: say so rather than print a 0 the code did not measure
+            sys.stderr.write(f"scaling.sh: breakdown: no function matches {key!r} in {path}\n")
     return out
 chosen = [k for k in ["robots_4", "robots_16", "beyond_robots32", "packs_32", "beyond_packs96", "agents_80",
                       "tilings_16", "occlusion_4", "occlusion_16"] if k in rows]
