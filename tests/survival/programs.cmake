@@ -220,15 +220,17 @@ function(embevo_add_survival_program_tests)
     COMMAND ${EMBEVO_BASH} ${scale_out} errors $<TARGET_FILE:survival> ${dir}/scale_out_errors)
   add_test(NAME survival_scale_out_sweep
     COMMAND ${EMBEVO_BASH} ${scale_out} sweep $<TARGET_FILE:survival> ${dir}/scale_out_sweep)
+  # A timeout: these tests start and kill many processes, and a hang (one was found in survival_mpi) should fail
+  # the test in minutes, not hold CI until its limit. Each takes seconds, under the sanitizers under a minute.
   set_tests_properties(survival_scale_out_shards_merge_to_one_job survival_scale_out_killed_and_resumed
-    survival_scale_out_refusals survival_scale_out_sweep PROPERTIES LABELS scale_out)
+    survival_scale_out_refusals survival_scale_out_sweep PROPERTIES LABELS scale_out TIMEOUT 300)
   # survival_mpi on 3 ranks (2 cores here: --oversubscribe; CI runs as root: --allow-run-as-root, which mpirun
   # accepts from any user) = survival; its shards merged = survival; a resume on 3 ranks = survival.
   if(TARGET survival_mpi AND MPIEXEC_EXECUTABLE)
     add_test(NAME survival_mpi_equals_survival
       COMMAND ${EMBEVO_BASH} ${scale_out} mpi $<TARGET_FILE:survival_mpi> ${MPIEXEC_EXECUTABLE} ${dir}/scale_out_mpi
         --oversubscribe --allow-run-as-root)
-    set_tests_properties(survival_mpi_equals_survival PROPERTIES LABELS "scale_out;mpi")
+    set_tests_properties(survival_mpi_equals_survival PROPERTIES LABELS "scale_out;mpi" TIMEOUT 300)
     if(EMBEVO_SANITIZE)
       # Open MPI's own allocations outlive MPI_Finalize by design; LeakSanitizer would report them as ours.
       set_tests_properties(survival_mpi_equals_survival PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
