@@ -85,6 +85,7 @@ singles=(
   'face_visible_60|{"vision":{"face_visible_half_angle_deg":60}}'
   'mating_target_nearest|{"encoder":{"mating_target":"nearest"}}'
   'selector_beyond_range|{"encoder":{"selector_beyond_range_not_visible":true}}'
+  'selector_distance_proportional|{"encoder":{"selector_distance":"proportional"}}'
   'step_divisor_active|{"learning":{"step_divisor":"active_features"}}'
   'special_per_tiling|{"learning":{"special_tiles":"per_tiling"}}'
   'wheel_base_0.09|{"robot":{"wheel_base":0.09}}'

@@ -123,6 +123,9 @@ struct PerceptionMemory {
   }
 };
 
+// How the selector's x3..x5 normalize a visible target's distance (EncoderConfig::selector_distance).
+enum class SelectorDistance { as_states, proportional };
+
 // The normalization constants of Section 3.3; defaults are the paper's values.
 struct EncoderConfig {
   double angle_half_range = degrees(75.0);  // rad: angles map as (s + 75°) / 150°
@@ -133,6 +136,9 @@ struct EncoderConfig {
   // Section 3.4's x3..x5 for a target seen farther than its d_max (noise, or a camera range above d_max):
   // false: its distance clamps to 0 (as the module states do); true: it reads -1, as a target not visible.
   bool selector_beyond_range_not_visible = false;
+  // Section 3.4's "normalized distance" x3..x5 of a visible target: as_states, 1 - d / d_max as in the module
+  // states of Section 3.3 (near 1, far 0, so -1 reads as "beyond far"); proportional, d / d_max (near 0, far 1).
+  SelectorDistance selector_distance = SelectorDistance::as_states;
 };
 
 // Throws std::invalid_argument naming the first parameter that is out of its valid range.
@@ -149,6 +155,10 @@ inline void validate(const EncoderConfig& c) {
   check("face_distance_max", c.face_distance_max);
   if (c.mating_target != MatingTargetRule::face_first && c.mating_target != MatingTargetRule::nearest) {
     throw std::invalid_argument("EncoderConfig.mating_target: expected MatingTargetRule::face_first or ::nearest");
+  }
+  if (c.selector_distance != SelectorDistance::as_states && c.selector_distance != SelectorDistance::proportional) {
+    throw std::invalid_argument(
+        "EncoderConfig.selector_distance: expected SelectorDistance::as_states or ::proportional");
   }
 }
 
@@ -197,14 +207,16 @@ inline void validate(const EncoderConfig& c) {
 // The selector network's input x (Section 3.4).
 using NetworkInput = Eigen::Matrix<double, 5, 1>;
 
-// x1 = 1 (bias), x2 = E / E_max, x3..x5 = normalized distance (as in the module states) to the closest battery,
-// tail LED and face, each -1 when not visible. E / E_max is not clamped: the energy is the agent's business.
+// x1 = 1 (bias), x2 = E / E_max, x3..x5 = normalized distance (by default as in the module states, see
+// EncoderConfig::selector_distance) to the closest battery, tail LED and face, each -1 when not visible.
+// E / E_max is not clamped: the energy is the agent's business.
 [[nodiscard]] inline NetworkInput network_input(const Percept& p, double energy, double max_energy,
                                                 const EncoderConfig& c = {}) noexcept {
   assert(max_energy > 0.0 && std::isfinite(energy));
   const auto distance_or_minus_one = [&c](const Sighting& s, double distance_max) {
     if (!s.visible || (c.selector_beyond_range_not_visible && s.distance > distance_max)) return -1.0;
-    return normalized_distance(s.distance, distance_max);
+    const double near_one = normalized_distance(s.distance, distance_max);
+    return c.selector_distance == SelectorDistance::as_states ? near_one : 1.0 - near_one;
   };
   NetworkInput x;
   x << 1.0, energy / max_energy, distance_or_minus_one(p.battery, c.battery_distance_max),

@@ -338,6 +338,9 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
                    "3.3; ours"});
     b.boolean("selector_beyond_range_not_visible", c.encoder.selector_beyond_range_not_visible,
               {"selector inputs of targets beyond d_max read -1 (not visible) instead of 0", "3.4; ours"});
+    b.enumeration("selector_distance", c.encoder.selector_distance,
+                  {{"as_states", SelectorDistance::as_states}, {"proportional", SelectorDistance::proportional}},
+                  {"selector inputs x3..x5 of a visible target: 1 - d/d_max as the states, or d/d_max", "3.4; ours"});
     b.finish();
   }
   {

@@ -207,6 +207,29 @@ TEST_CASE("selector_beyond_range_not_visible: a target seen beyond its d_max rea
   CHECK(x[4] == Approx(1.0 - 0.5 / 0.8));
 }
 
+TEST_CASE("selector_distance proportional: x3..x5 read d / d_max (near 0, far 1), -1 when not visible") {
+  Percept p;
+  p.battery = {true, 0.0, 0.3};  // 0.3 / 1.2 = 0.25
+  p.face = {true, 0.0, 0.6};     // 0.6 / 0.8 = 0.75
+  EncoderConfig c;
+  c.selector_distance = SelectorDistance::proportional;
+  const auto x = network_input(p, 250.0, 500.0, c);
+  CHECK(x[0] == 1.0);
+  CHECK(x[1] == 0.5);
+  CHECK(x[2] == Approx(0.25));
+  CHECK(x[3] == -1.0);  // the tail LED is not visible: -1 under either normalization
+  CHECK(x[4] == Approx(0.75));
+  // Noise past the range ends clamps to [0, 1] as before: a negative distance reads 0, one past d_max 1.
+  p.battery = {true, 0.0, -0.01};
+  p.face = {true, 0.0, 0.85};
+  const auto clamped = network_input(p, 250.0, 500.0, c);
+  CHECK(clamped[2] == 0.0);
+  CHECK(clamped[4] == 1.0);
+  // The module states keep 1 - d / d_max whatever the selector reads.
+  const TargetMemory memory;
+  CHECK(foraging_state(Sighting{true, 0.0, 0.3}, memory, c).x[1] == Approx(0.75));
+}
+
 TEST_CASE("network_input: x = (1, E/E_max, battery, tail LED, face distances), -1 when not visible") {
   Percept p;
   p.battery = seen(15.0, 0.6);

@@ -303,6 +303,7 @@ TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[surviv
     c.vision.occlusion = !c.vision.occlusion;
     c.encoder.mating_target = MatingTargetRule::nearest;
     c.encoder.selector_beyond_range_not_visible = !c.encoder.selector_beyond_range_not_visible;
+    c.encoder.selector_distance = SelectorDistance::proportional;
 
     const json j = write(c);
     const SurvivalConfig back = read(j);
@@ -336,6 +337,7 @@ TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[surviv
     CHECK(back.vision.occlusion == c.vision.occlusion);
     CHECK(back.encoder.mating_target == MatingTargetRule::nearest);
     CHECK(back.encoder.selector_beyond_range_not_visible == c.encoder.selector_beyond_range_not_visible);
+    CHECK(back.encoder.selector_distance == SelectorDistance::proportional);
     // Angles of 12 significant digits in degrees come back exactly.
     CHECK(back.vision.full_range_half_angle == c.vision.full_range_half_angle);
     CHECK(back.vision.angle_noise_sd == c.vision.angle_noise_sd);
