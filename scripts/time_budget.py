@@ -2,7 +2,7 @@
 """Where a lifetime goes: the time budget of the controlling agents in survival replays (docs/RESULTS.md, "What
 differs, and why").
 
-Usage: time_budget.py REPLAY [REPLAY ...]
+Usage: time_budget.py [--episodes] REPLAY [REPLAY ...]
 
 Reads replays written by `survival --record FILE` (the layout of docs/OUTPUTS.md, "Replays"; gzipped files too)
 and counts, over every robot record of every frame whose robot was controlled (flags bit 0; idle robots of
@@ -15,6 +15,14 @@ centralized selection are left out):
                        battery in view (the camera's report after the step: sightings bits 1, 2 and 0);
   energy               the mean energy after the step, and the share of steps at E >= 450 (NaN energies skipped).
 One markdown row per file, then the mean over the files +- its standard error when there are several.
+
+With --episodes, a second table over all the files: the mating module's episodes (a robot's consecutive
+controlled steps in the mating module under one agent, ended by a mating, a switch to foraging or the agent's
+time-sharing), by what the camera reported before the episode's first step (what the selector saw: a face, else
+a tail LED only, else no robot; with or without a battery): their number, the share that end in a mating, their
+mean length, mating-module steps per mating, and the share of their steps spent in the mating action (0, 0), i.e.
+waiting for the partner. An episode whose start or end the replay does not show (at its first or last frame, or
+where its steps jump) is left out.
 Standard library only (Debian's /usr/bin/python3).
 """
 import gzip
@@ -96,6 +104,64 @@ def budget(path):
     }
 
 
+START_TYPES = ["face", "face + battery", "tail LED only", "tail LED only + battery", "no robot",
+               "no robot + battery"]
+FLAG_INVITATION = 16
+
+
+def start_type(sightings):
+    kind = "face" if sightings & SIGHT_FACE else "tail LED only" if sightings & SIGHT_TAIL else "no robot"
+    return kind + (" + battery" if sightings & SIGHT_BATTERY else "")
+
+
+def episodes(path):
+    """The mating module's episodes of one replay by start type: {type: [episodes, ended in a mating, steps,
+    steps with the mating action]}."""
+    header, data, body = read_replay(path)
+    frame_bytes, robots, batteries = header["frame_bytes"], header["robots"], header["batteries"]
+    robot_bytes = header["robot_bytes"]
+    counts = {t: [0, 0, 0, 0] for t in START_TYPES}
+    previous = [None] * robots  # (step, sightings) of the robot's record in the previous frame
+    open_episode = [None] * robots  # [start type or None (start not shown), steps, invitations, lifetime]
+
+    def close(r, mated):
+        e = open_episode[r]
+        open_episode[r] = None
+        if e is None or e[0] is None:
+            return
+        c = counts[e[0]]
+        c[0] += 1
+        c[1] += mated
+        c[2] += e[1]
+        c[3] += e[2]
+
+    for frame in range(header["frames"]):
+        step = struct.unpack_from("<I", data, body + frame * frame_bytes)[0]
+        first = body + frame * frame_bytes + 4 + 8 * batteries
+        for r in range(robots):
+            o = first + robot_bytes * r
+            lifetime = struct.unpack_from("<I", data, o + 16)[0]
+            flags, partner, sightings = data[o + 20], struct.unpack_from("<b", data, o + 23)[0], data[o + 24]
+            in_mating = bool(flags & FLAG_CONTROLLED and flags & FLAG_MATING_MODULE)
+            if open_episode[r] is not None and previous[r][0] + 1 != step:
+                open_episode[r] = None  # the replay jumps: this episode's end is not shown
+            e = open_episode[r]
+            if e is not None and (not in_mating or e[3] != lifetime):
+                close(r, False)
+            if in_mating:
+                if open_episode[r] is None:
+                    # The camera's report of the step before, whoever controlled the robot then (the selector of
+                    # an agent starting its time-sharing sees it too); unknown where the replay jumps.
+                    seen = previous[r][1] if previous[r] is not None and previous[r][0] + 1 == step else None
+                    open_episode[r] = [None if seen is None else start_type(seen), 0, 0, lifetime]
+                open_episode[r][1] += 1
+                open_episode[r][2] += bool(flags & FLAG_INVITATION)
+                if partner >= 0:
+                    close(r, True)
+            previous[r] = (step, sightings)
+    return counts
+
+
 def fmt(column, value):
     if column == "controlled steps":
         return str(value)
@@ -110,10 +176,20 @@ def main(argv):
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0 if argv else 2
+    with_episodes = argv[0] == "--episodes"
+    if with_episodes:
+        argv = argv[1:]
+        if not argv:
+            print("time_budget.py: --episodes needs at least one replay", file=sys.stderr)
+            return 2
     results = []
+    totals = {t: [0, 0, 0, 0] for t in START_TYPES}
     for path in argv:
         try:
             results.append((path, budget(path)))
+            if with_episodes:
+                for t, c in episodes(path).items():
+                    totals[t] = [a + b for a, b in zip(totals[t], c)]
         except OSError as e:
             print(f"time_budget.py: {path}: {e.strerror}", file=sys.stderr)
             return 2
@@ -133,6 +209,17 @@ def main(argv):
             se = statistics.stdev(values) / math.sqrt(len(values))
             cells.append(f"{fmt(c, m)} ± {fmt(c, se)}" if c != "controlled steps" else str(sum(values)))
         print(f"| mean of {len(results)} | " + " | ".join(cells) + " |")
+    if with_episodes:
+        print()
+        print("| mating episodes starting with | episodes | ending in a mating | mean length | steps per mating "
+              "| mating action |")
+        print("|---|---|---|---|---|---|")
+        for t in START_TYPES:
+            n, mated, steps, waits = totals[t]
+            if n == 0:
+                continue
+            per = f"{steps / mated:.1f}" if mated else "-"
+            print(f"| {t} | {n} | {mated / n:.3f} | {steps / n:.1f} | {per} | {waits / steps:.3f} |")
     return 0
 
 

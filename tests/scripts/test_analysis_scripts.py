@@ -211,11 +211,12 @@ def robot_record(flags, energy, partner, sightings):
     return bytes(record)
 
 
-def write_replay(path, frames, compress=False):
+def write_replay(path, frames, compress=False, steps=None):
     header = json.dumps({"format": "embevo-replay", "version": 1, "frames": len(frames), "robots": 2,
                          "batteries": 1, "frame_bytes": 4 + 8 + 2 * 64, "robot_bytes": 64}).encode()
     header += b" " * ((-(len(b"embevo-replay\n") + len(header) + 1)) % 4)
-    body = b"".join(struct.pack("<I", i) + struct.pack("<ff", 0.5, 0.5) + b"".join(f) for i, f in enumerate(frames))
+    steps = steps if steps is not None else range(len(frames))
+    body = b"".join(struct.pack("<I", i) + struct.pack("<ff", 0.5, 0.5) + b"".join(f) for i, f in zip(steps, frames))
     data = b"embevo-replay\n" + header + b"\n" + body + bytes(1215 * 4)
     with open(path, "wb") as f:
         f.write(gzip.compress(data) if compress else data)
@@ -248,6 +249,46 @@ with tempfile.TemporaryDirectory() as d:
     with redirect_stdout(out):
         budget.main([os.path.join(d, "a.replay"), os.path.join(d, "a.replay.gz")])
     check("| mean of 2 | 6 | 0.333 ± 0.000 | 400.0 ± 0.0 |" in out.getvalue(), "the mean row: " + out.getvalue())
+
+# time_budget --episodes: 5 frames of 2 robots (fields: lifetime, flags, partner, sightings). Robot 0 forages
+# seeing a tail LED and a battery (frame 0), runs the mating module with an invitation (1) and mates with robot 1
+# (2): an episode "tail LED only + battery" of 2 steps, 1 with the mating action, ended by a mating. It runs the
+# mating module again (3; the camera saw nothing in frame 2) and forages (4): "no robot", 1 step, no mating.
+# Robot 1 forages seeing a face (0) and mates in the mating module (1-2): "face", 2 steps, no mating action. A
+# new agent (lifetime 2) then runs the mating module (3-4) up to the replay's end: left out. A sixth frame that
+# jumps 10 steps holds a mating-module step of robot 0 that started before it: left out, though it ends in a
+# mating (frame 6).
+def record_of(lifetime, flags, partner, sightings):
+    record = bytearray(64)
+    struct.pack_into("<fff f I BBBb B", record, 0, 1.0, 1.0, 0.0, 400.0, lifetime, flags, 0, 1, partner, sightings)
+    return bytes(record)
+
+
+episode_frames = [
+    [record_of(0, 1, -1, 2 | 1), record_of(1, 1, -1, 4)],
+    [record_of(0, 1 | 8 | 16, -1, 2), record_of(1, 1 | 8, -1, 4)],
+    [record_of(0, 1 | 8, 1, 0), record_of(1, 1 | 8, 0, 4)],
+    [record_of(0, 1 | 8, -1, 0), record_of(2, 1 | 8, -1, 0)],
+    [record_of(0, 1, -1, 0), record_of(2, 1 | 8, -1, 0)],
+    [record_of(0, 1 | 8, 1, 4), record_of(2, 1 | 8, 0, 4)],
+]
+with tempfile.TemporaryDirectory() as d:
+    write_replay(os.path.join(d, "e.replay"), episode_frames, steps=[0, 1, 2, 3, 4, 14])
+    got = budget.episodes(os.path.join(d, "e.replay"))
+    want = {t: [0, 0, 0, 0] for t in budget.START_TYPES}
+    want["tail LED only + battery"] = [1, 1, 2, 1]
+    want["face"] = [1, 1, 2, 0]
+    want["no robot"] = [1, 0, 1, 0]
+    check(got == want, "episodes: %r" % got)
+    out = io.StringIO()
+    with redirect_stdout(out):
+        code = budget.main(["--episodes", os.path.join(d, "e.replay")])
+    check(code == 0 and "| tail LED only + battery | 1 | 1.000 | 2.0 | 2.0 | 0.500 |" in out.getvalue()
+          and "| no robot | 1 | 0.000 | 1.0 | - | 0.000 |" in out.getvalue(), "the episodes table: " + out.getvalue())
+    err = io.StringIO()
+    with redirect_stderr(err), redirect_stdout(io.StringIO()):
+        code = budget.main(["--episodes"])
+    check(code == 2 and len(err.getvalue().strip().splitlines()) == 1, "--episodes alone: %r" % err.getvalue())
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))
