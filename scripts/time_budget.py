@@ -20,8 +20,11 @@ With --episodes, a second table over all the files: the mating module's episodes
 controlled steps in the mating module under one agent, ended by a mating, a switch to foraging or the agent's
 time-sharing), by what the camera reported before the episode's first step (what the selector saw: a face, else
 a tail LED only, else no robot; with or without a battery): their number, the share that end in a mating, their
-mean length, mating-module steps per mating, and the share of their steps spent in the mating action (0, 0), i.e.
-waiting for the partner. An episode whose start or end the replay does not show (at its first or last frame, or
+mean length, mating-module steps per mating, the share of their steps spent in the mating action (0, 0), i.e.
+waiting for the partner, and of the episodes that end without a mating, the share in which the robot was ever in
+mutual infrared range of another robot (after some step of the episode; the port, range and half angle of the
+replay's config, as the simulator's in_infrared_range: port-to-port distance <= range, direction within the
+half angle of the heading, both ways). An episode whose start or end the replay does not show (at its first or last frame, or
 where its steps jump) is left out.
 Standard library only (Debian's /usr/bin/python3).
 """
@@ -114,15 +117,36 @@ def start_type(sightings):
     return kind + (" + battery" if sightings & SIGHT_BATTERY else "")
 
 
+def infrared_port(pose, port):
+    x, y, heading = pose
+    c, s = math.cos(heading), math.sin(heading)
+    return x + c * port[0] - s * port[1], y + s * port[0] + c * port[1]
+
+
+def in_infrared_range(a, b, port, reach, half_angle):
+    """Whether robot pose b's port lies in robot pose a's infrared cone (the simulator's in_infrared_range)."""
+    ax, ay = infrared_port(a, port)
+    bx, by = infrared_port(b, port)
+    dx, dy = bx - ax, by - ay
+    if dx * dx + dy * dy > reach * reach:
+        return False
+    off = math.atan2(dy, dx) - a[2]
+    return abs(math.remainder(off, 2 * math.pi)) <= half_angle
+
+
 def episodes(path):
     """The mating module's episodes of one replay by start type: {type: [episodes, ended in a mating, steps,
-    steps with the mating action]}."""
+    steps with the mating action, failed episodes ever in mutual infrared range]}."""
     header, data, body = read_replay(path)
     frame_bytes, robots, batteries = header["frame_bytes"], header["robots"], header["batteries"]
     robot_bytes = header["robot_bytes"]
-    counts = {t: [0, 0, 0, 0] for t in START_TYPES}
+    config = header["config"]
+    port, reach = config["robot"]["ir_port"], config["infrared"]["range"]
+    half_angle = math.radians(config["infrared"]["half_angle_deg"])
+    counts = {t: [0, 0, 0, 0, 0] for t in START_TYPES}
     previous = [None] * robots  # (step, sightings) of the robot's record in the previous frame
-    open_episode = [None] * robots  # [start type or None (start not shown), steps, invitations, lifetime]
+    # per robot: [start type or None (start not shown), steps, invitations, lifetime, ever in mutual range]
+    open_episode = [None] * robots
 
     def close(r, mated):
         e = open_episode[r]
@@ -134,10 +158,12 @@ def episodes(path):
         c[1] += mated
         c[2] += e[1]
         c[3] += e[2]
+        c[4] += e[4] and not mated
 
     for frame in range(header["frames"]):
         step = struct.unpack_from("<I", data, body + frame * frame_bytes)[0]
         first = body + frame * frame_bytes + 4 + 8 * batteries
+        poses = [struct.unpack_from("<fff", data, first + robot_bytes * r) for r in range(robots)]
         for r in range(robots):
             o = first + robot_bytes * r
             lifetime = struct.unpack_from("<I", data, o + 16)[0]
@@ -153,9 +179,13 @@ def episodes(path):
                     # The camera's report of the step before, whoever controlled the robot then (the selector of
                     # an agent starting its time-sharing sees it too); unknown where the replay jumps.
                     seen = previous[r][1] if previous[r] is not None and previous[r][0] + 1 == step else None
-                    open_episode[r] = [None if seen is None else start_type(seen), 0, 0, lifetime]
-                open_episode[r][1] += 1
-                open_episode[r][2] += bool(flags & FLAG_INVITATION)
+                    open_episode[r] = [None if seen is None else start_type(seen), 0, 0, lifetime, False]
+                e = open_episode[r]
+                e[1] += 1
+                e[2] += bool(flags & FLAG_INVITATION)
+                e[4] = e[4] or any(q != r and in_infrared_range(poses[r], poses[q], port, reach, half_angle) and
+                                   in_infrared_range(poses[q], poses[r], port, reach, half_angle)
+                                   for q in range(robots))
                 if partner >= 0:
                     close(r, True)
             previous[r] = (step, sightings)
@@ -183,7 +213,7 @@ def main(argv):
             print("time_budget.py: --episodes needs at least one replay", file=sys.stderr)
             return 2
     results = []
-    totals = {t: [0, 0, 0, 0] for t in START_TYPES}
+    totals = {t: [0, 0, 0, 0, 0] for t in START_TYPES}
     for path in argv:
         try:
             results.append((path, budget(path)))
@@ -212,14 +242,15 @@ def main(argv):
     if with_episodes:
         print()
         print("| mating episodes starting with | episodes | ending in a mating | mean length | steps per mating "
-              "| mating action |")
-        print("|---|---|---|---|---|---|")
+              "| mating action | failed, ever in infrared range |")
+        print("|---|---|---|---|---|---|---|")
         for t in START_TYPES:
-            n, mated, steps, waits = totals[t]
+            n, mated, steps, waits, in_range = totals[t]
             if n == 0:
                 continue
             per = f"{steps / mated:.1f}" if mated else "-"
-            print(f"| {t} | {n} | {mated / n:.3f} | {steps / n:.1f} | {per} | {waits / steps:.3f} |")
+            failed = f"{in_range / (n - mated):.3f}" if n > mated else "-"
+            print(f"| {t} | {n} | {mated / n:.3f} | {steps / n:.1f} | {per} | {waits / steps:.3f} | {failed} |")
     return 0
 
 

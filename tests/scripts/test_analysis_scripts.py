@@ -213,7 +213,9 @@ def robot_record(flags, energy, partner, sightings):
 
 def write_replay(path, frames, compress=False, steps=None):
     header = json.dumps({"format": "embevo-replay", "version": 1, "frames": len(frames), "robots": 2,
-                         "batteries": 1, "frame_bytes": 4 + 8 + 2 * 64, "robot_bytes": 64}).encode()
+                         "batteries": 1, "frame_bytes": 4 + 8 + 2 * 64, "robot_bytes": 64,
+                         "config": {"robot": {"ir_port": [0.1, -0.02]},
+                                    "infrared": {"range": 1.0, "half_angle_deg": 30.0}}}).encode()
     header += b" " * ((-(len(b"embevo-replay\n") + len(header) + 1)) % 4)
     steps = steps if steps is not None else range(len(frames))
     body = b"".join(struct.pack("<I", i) + struct.pack("<ff", 0.5, 0.5) + b"".join(f) for i, f in zip(steps, frames))
@@ -258,9 +260,13 @@ with tempfile.TemporaryDirectory() as d:
 # new agent (lifetime 2) then runs the mating module (3-4) up to the replay's end: left out. A sixth frame that
 # jumps 10 steps holds a mating-module step of robot 0 that started before it: left out, though it ends in a
 # mating (frame 6).
-def record_of(lifetime, flags, partner, sightings):
+# Infrared (the header's config: port (0.1, -0.02), 1 m, 30 degrees): every robot stands at (1, 1) heading 0 except
+# robot 1 in frame 3, at (1.5, 1) facing robot 0 (heading pi): the ports (1.1, 0.98) and (1.4, 1.02) are 0.30 m
+# apart, 7.6 degrees off each heading: in mutual range, so the failed "no robot" episode counts as ever in range.
+# With robot 1 heading 0 there instead (facing away: 180 degrees off its heading) it does not.
+def record_of(lifetime, flags, partner, sightings, pose=(1.0, 1.0, 0.0)):
     record = bytearray(64)
-    struct.pack_into("<fff f I BBBb B", record, 0, 1.0, 1.0, 0.0, 400.0, lifetime, flags, 0, 1, partner, sightings)
+    struct.pack_into("<fff f I BBBb B", record, 0, *pose, 400.0, lifetime, flags, 0, 1, partner, sightings)
     return bytes(record)
 
 
@@ -268,23 +274,30 @@ episode_frames = [
     [record_of(0, 1, -1, 2 | 1), record_of(1, 1, -1, 4)],
     [record_of(0, 1 | 8 | 16, -1, 2), record_of(1, 1 | 8, -1, 4)],
     [record_of(0, 1 | 8, 1, 0), record_of(1, 1 | 8, 0, 4)],
-    [record_of(0, 1 | 8, -1, 0), record_of(2, 1 | 8, -1, 0)],
+    [record_of(0, 1 | 8, -1, 0), record_of(2, 1 | 8, -1, 0, (1.5, 1.0, math.pi))],
     [record_of(0, 1, -1, 0), record_of(2, 1 | 8, -1, 0)],
     [record_of(0, 1 | 8, 1, 4), record_of(2, 1 | 8, 0, 4)],
 ]
 with tempfile.TemporaryDirectory() as d:
     write_replay(os.path.join(d, "e.replay"), episode_frames, steps=[0, 1, 2, 3, 4, 14])
     got = budget.episodes(os.path.join(d, "e.replay"))
-    want = {t: [0, 0, 0, 0] for t in budget.START_TYPES}
-    want["tail LED only + battery"] = [1, 1, 2, 1]
-    want["face"] = [1, 1, 2, 0]
-    want["no robot"] = [1, 0, 1, 0]
+    want = {t: [0, 0, 0, 0, 0] for t in budget.START_TYPES}
+    want["tail LED only + battery"] = [1, 1, 2, 1, 0]
+    want["face"] = [1, 1, 2, 0, 0]
+    want["no robot"] = [1, 0, 1, 0, 1]
     check(got == want, "episodes: %r" % got)
+    away = [list(f) for f in episode_frames]
+    away[3][1] = record_of(2, 1 | 8, -1, 0, (1.5, 1.0, 0.0))
+    write_replay(os.path.join(d, "away.replay"), away, steps=[0, 1, 2, 3, 4, 14])
+    want["no robot"] = [1, 0, 1, 0, 0]
+    got = budget.episodes(os.path.join(d, "away.replay"))
+    check(got == want, "episodes, robot 1 facing away: %r" % got)
     out = io.StringIO()
     with redirect_stdout(out):
         code = budget.main(["--episodes", os.path.join(d, "e.replay")])
-    check(code == 0 and "| tail LED only + battery | 1 | 1.000 | 2.0 | 2.0 | 0.500 |" in out.getvalue()
-          and "| no robot | 1 | 0.000 | 1.0 | - | 0.000 |" in out.getvalue(), "the episodes table: " + out.getvalue())
+    check(code == 0 and "| tail LED only + battery | 1 | 1.000 | 2.0 | 2.0 | 0.500 | - |" in out.getvalue()
+          and "| no robot | 1 | 0.000 | 1.0 | - | 0.000 | 1.000 |" in out.getvalue(),
+          "the episodes table: " + out.getvalue())
     err = io.StringIO()
     with redirect_stderr(err), redirect_stdout(io.StringIO()):
         code = budget.main(["--episodes"])
