@@ -221,7 +221,7 @@ function(embevo_add_survival_program_tests)
   add_test(NAME survival_scale_out_sweep
     COMMAND ${EMBEVO_BASH} ${scale_out} sweep $<TARGET_FILE:survival> ${dir}/scale_out_sweep)
   # A timeout: these tests start and kill many processes, and a hang (one was found in survival_mpi) should fail
-  # the test in minutes, not hold CI until its limit. Each takes seconds, under the sanitizers under a minute.
+  # the test in minutes, not hold CI until its limit. Each takes seconds; under the sanitizers up to a minute (58 s).
   set_tests_properties(survival_scale_out_shards_merge_to_one_job survival_scale_out_killed_and_resumed
     survival_scale_out_refusals survival_scale_out_sweep PROPERTIES LABELS scale_out TIMEOUT 300)
   # survival_mpi on 3 ranks (2 cores here: --oversubscribe; CI runs as root: --allow-run-as-root, which mpirun
