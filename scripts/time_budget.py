@@ -24,10 +24,11 @@ mean length, mating-module steps per mating, the share of their steps spent in t
 waiting for the partner, and of the episodes that end without a mating, the share in which the robot was ever in
 mutual infrared range of another robot (after some step of the episode; the port, range and half angle of the
 replay's config, as the simulator's in_infrared_range: port-to-port distance <= range, direction within the
-half angle of the heading, both ways). An episode whose start or end the replay does not show (at its first or last frame, or
-where its steps jump) is left out.
+half angle of the heading, both ways). An episode whose start or end the replay does not show (at its first or
+last frame, or where its steps jump) is left out.
 Standard library only (Debian's /usr/bin/python3).
 """
+import collections
 import gzip
 import json
 import math
@@ -59,18 +60,33 @@ def read_replay(path):
     return header, data, body
 
 
+# One robot's record of a frame: the fields of docs/OUTPUTS.md that the tables use.
+Record = collections.namedtuple("Record", "pose energy lifetime flags partner sightings")
+
+
+def frames(header, data, body):
+    """(step, [Record of robot 0, 1, ...]) for every frame of a replay read by read_replay, oldest first."""
+    frame_bytes, robots, batteries = header["frame_bytes"], header["robots"], header["batteries"]
+    robot_bytes = header["robot_bytes"]
+    for frame in range(header["frames"]):
+        start = body + frame * frame_bytes
+        records = []
+        for r in range(robots):
+            o = start + 4 + 8 * batteries + robot_bytes * r
+            x, y, heading, energy, lifetime = struct.unpack_from("<ffffI", data, o)
+            records.append(Record((x, y, heading), energy, lifetime, data[o + 20],
+                                  struct.unpack_from("<b", data, o + 23)[0], data[o + 24]))
+        yield struct.unpack_from("<I", data, start)[0], records
+
+
 def budget(path):
     """The counts of one replay: a dict of COLUMNS."""
     header, data, body = read_replay(path)
-    frame_bytes, robots, batteries = header["frame_bytes"], header["robots"], header["batteries"]
-    robot_bytes = header["robot_bytes"]
     n = {"controlled": 0, "mating": 0, "captures": 0, "matings": 0, "reproductive": 0, "tail_only": 0,
          "battery_in_view": 0, "energy_sum": 0.0, "energy_n": 0, "high_energy": 0}
-    for frame in range(header["frames"]):
-        first = body + frame * frame_bytes + 4 + 8 * batteries
-        for r in range(robots):
-            o = first + robot_bytes * r
-            flags, partner, sightings = data[o + 20], struct.unpack_from("<b", data, o + 23)[0], data[o + 24]
+    for _, records in frames(header, data, body):
+        for record in records:
+            flags, partner, sightings = record.flags, record.partner, record.sightings
             if not flags & FLAG_CONTROLLED:
                 continue
             n["controlled"] += 1
@@ -81,7 +97,7 @@ def budget(path):
                 n["mating"] += 1
                 n["tail_only"] += bool(sightings & SIGHT_TAIL and not sightings & SIGHT_FACE)
                 n["battery_in_view"] += bool(sightings & SIGHT_BATTERY)
-            energy = struct.unpack_from("<f", data, o + 12)[0]
+            energy = record.energy
             if not math.isnan(energy):
                 n["energy_sum"] += energy
                 n["energy_n"] += 1
@@ -138,8 +154,7 @@ def episodes(path):
     """The mating module's episodes of one replay by start type: {type: [episodes, ended in a mating, steps,
     steps with the mating action, failed episodes ever in mutual infrared range]}."""
     header, data, body = read_replay(path)
-    frame_bytes, robots, batteries = header["frame_bytes"], header["robots"], header["batteries"]
-    robot_bytes = header["robot_bytes"]
+    robots = header["robots"]
     config = header["config"]
     port, reach = config["robot"]["ir_port"], config["infrared"]["range"]
     half_angle = math.radians(config["infrared"]["half_angle_deg"])
@@ -160,14 +175,10 @@ def episodes(path):
         c[3] += e[2]
         c[4] += e[4] and not mated
 
-    for frame in range(header["frames"]):
-        step = struct.unpack_from("<I", data, body + frame * frame_bytes)[0]
-        first = body + frame * frame_bytes + 4 + 8 * batteries
-        poses = [struct.unpack_from("<fff", data, first + robot_bytes * r) for r in range(robots)]
-        for r in range(robots):
-            o = first + robot_bytes * r
-            lifetime = struct.unpack_from("<I", data, o + 16)[0]
-            flags, partner, sightings = data[o + 20], struct.unpack_from("<b", data, o + 23)[0], data[o + 24]
+    for step, records in frames(header, data, body):
+        poses = [record.pose for record in records]
+        for r, record in enumerate(records):
+            lifetime, flags, partner, sightings = record.lifetime, record.flags, record.partner, record.sightings
             in_mating = bool(flags & FLAG_CONTROLLED and flags & FLAG_MATING_MODULE)
             if open_episode[r] is not None and previous[r][0] + 1 != step:
                 open_episode[r] = None  # the replay jumps: this episode's end is not shown
