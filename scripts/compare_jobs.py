@@ -13,13 +13,13 @@ z = (B - A) / sqrt(SE_A^2 + SE_B^2). Prints one row per comparison and a last li
 2 standard errors; about 68 % and 95 % of them should, if the two jobs are the same model.
 Standard library only (Debian's /usr/bin/python3).
 """
-import argparse
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import screen_table  # noqa: E402  (read_rows, per_run_series, window_stats)
+from one_line_parser import OneLineParser  # noqa: E402
 
 QUANTITIES = [
     ("reproductive_matings_mean", "reproductive matings"),
@@ -57,14 +57,6 @@ def summary(comparisons):
     within2 = sum(1 for c in comparisons if abs(c[5]) <= 2)
     largest = max(comparisons, key=lambda c: abs(c[5])) if comparisons else None
     return len(comparisons), within1, within2, largest
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """Bad arguments end with one line (the project's rule for bad input), not argparse's usage block."""
-
-    def error(self, message):
-        print("compare_jobs.py: %s (see --help)" % message, file=sys.stderr)
-        sys.exit(2)
 
 
 def main(argv):

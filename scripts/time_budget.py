@@ -2,7 +2,7 @@
 """Where a lifetime goes: the time budget of the controlling agents in survival replays (docs/RESULTS.md, "What
 differs, and why").
 
-Usage: time_budget.py [--episodes] REPLAY [REPLAY ...]
+Usage: time_budget.py [--episodes] [--deaths] REPLAY [REPLAY ...]
 
 Reads replays written by `survival --record FILE` (the layout of docs/OUTPUTS.md, "Replays"; gzipped files too)
 and counts, over every robot record of every frame whose robot was controlled (flags bit 0; idle robots of
@@ -26,6 +26,14 @@ mutual infrared range of another robot (after some step of the episode; the port
 replay's config, as the simulator's in_infrared_range: port-to-port distance <= range, direction within the
 half angle of the heading, both ways). An episode whose start or end the replay does not show (at its first or
 last frame, or where its steps jump) is left out.
+
+With --deaths, a table over all the files of the controlled steps by the fate of their lifetime: the lifetimes
+whose agent dies in the replay (flags bit 7) and the others. Per fate: lifetimes; the share of them greedy (tau
+below the config's learning.greedy_threshold, Section 3.5); their controlled steps; captures per 100 of them; the
+share in foraging; of the foraging steps, the share with no battery in view and the share in the not-seen state
+(state 0x82: no battery for more than three steps); the share of steps with the robot's centre within
+body_radius + 1 cm of a wall; and the share blocked: the pose unchanged from the robot's previous step (to 1 mm
+and 0.1 degree) under any action but the mating action (0, 0), which stands still by design.
 Standard library only (Debian's /usr/bin/python3).
 """
 import collections
@@ -61,7 +69,7 @@ def read_replay(path):
 
 
 # One robot's record of a frame: the fields of docs/OUTPUTS.md that the tables use.
-Record = collections.namedtuple("Record", "pose energy lifetime flags partner sightings")
+Record = collections.namedtuple("Record", "pose energy lifetime flags action partner sightings state")
 
 
 def frames(header, data, body):
@@ -74,8 +82,8 @@ def frames(header, data, body):
         for r in range(robots):
             o = start + 4 + 8 * batteries + robot_bytes * r
             x, y, heading, energy, lifetime = struct.unpack_from("<ffffI", data, o)
-            records.append(Record((x, y, heading), energy, lifetime, data[o + 20],
-                                  struct.unpack_from("<b", data, o + 23)[0], data[o + 24]))
+            records.append(Record((x, y, heading), energy, lifetime, data[o + 20], data[o + 21],
+                                  struct.unpack_from("<b", data, o + 23)[0], data[o + 24], data[o + 25]))
         yield struct.unpack_from("<I", data, start)[0], records
 
 
@@ -203,6 +211,69 @@ def episodes(path):
     return counts
 
 
+FLAG_DEATH = 128
+STATE_NOT_SEEN = 0x82  # the running module's not-visible state 3: no target for more than three steps (Section 3.3)
+FATES = ["died", "survived"]
+FATE_COLUMNS = ["lifetimes", "greedy", "controlled steps", "captures / 100", "foraging share",
+                "foraging, no battery in view", "foraging, not seen > 3 steps", "against a wall", "blocked"]
+
+
+def fates(path):
+    """The controlled steps of one replay by the fate of their lifetime, the agents that die in the replay (flags
+    bit 7) against the others: {fate: [lifetimes, greedy lifetimes (tau below learning.greedy_threshold), steps,
+    captures, foraging steps, foraging steps with no battery in view, foraging steps in the not-seen state, steps
+    with the robot's centre within body_radius + 1 cm of a wall, blocked steps (pose unchanged from the
+    previous step, to 1 mm and 0.1 degree, under any action but the mating action (0, 0), which stands still)]}."""
+    header, data, body = read_replay(path)
+    config = header["config"]
+    width, height = config["arena"]["width"], config["arena"]["height"]
+    near = config["robot"]["body_radius"] + 0.01
+    threshold = config["learning"]["greedy_threshold"]
+    per_lifetime = collections.defaultdict(lambda: [0] * 7)
+    died = set()
+    previous = [None] * header["robots"]  # (step, pose) of the robot's previous record
+    for step, records in frames(header, data, body):
+        for r, record in enumerate(records):
+            moved_from = previous[r][1] if previous[r] is not None and previous[r][0] + 1 == step else None
+            previous[r] = (step, record.pose)
+            if not record.flags & FLAG_CONTROLLED:
+                continue
+            c = per_lifetime[record.lifetime]
+            x, y, heading = record.pose
+            c[0] += 1
+            c[1] += bool(record.flags & FLAG_CAPTURE)
+            if not record.flags & FLAG_MATING_MODULE:
+                c[2] += 1
+                c[3] += not record.sightings & SIGHT_BATTERY
+                c[4] += record.state == STATE_NOT_SEEN
+            c[5] += min(x, y, width - x, height - y) < near
+            waiting = record.flags & FLAG_MATING_MODULE and record.action == 0
+            if moved_from is not None and not waiting:
+                turned = abs(math.remainder(heading - moved_from[2], 2 * math.pi))
+                c[6] += math.hypot(x - moved_from[0], y - moved_from[1]) < 1e-3 and turned < math.radians(0.1)
+            if record.flags & FLAG_DEATH:
+                died.add(record.lifetime)
+    counts = {f: [0] * 9 for f in FATES}
+    for lifetime, c in per_lifetime.items():
+        total = counts["died" if lifetime in died else "survived"]
+        total[0] += 1
+        total[1] += header["lifetimes"][lifetime]["tau"] < threshold
+        for i, v in enumerate(c):
+            total[2 + i] += v
+    return counts
+
+
+def fate_row(c):
+    """The table's cells of one fate's counts."""
+    lifetimes, greedy, steps, captures, foraging, no_battery, not_seen, wall, blocked = c
+
+    def share(a, b):
+        return f"{a / b:.3f}" if b else "-"
+    return [str(lifetimes), share(greedy, lifetimes), str(steps), f"{100 * captures / steps:.2f}" if steps else "-",
+            share(foraging, steps), share(no_battery, foraging), share(not_seen, foraging), share(wall, steps),
+            share(blocked, steps)]
+
+
 def fmt(column, value):
     if column == "controlled steps":
         return str(value)
@@ -217,20 +288,26 @@ def main(argv):
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0 if argv else 2
-    with_episodes = argv[0] == "--episodes"
-    if with_episodes:
+    options = set()
+    while argv and argv[0] in ("--episodes", "--deaths"):
+        options.add(argv[0])
         argv = argv[1:]
-        if not argv:
-            print("time_budget.py: --episodes needs at least one replay", file=sys.stderr)
-            return 2
+    with_episodes, with_deaths = "--episodes" in options, "--deaths" in options
+    if not argv:
+        print("time_budget.py: %s needs at least one replay" % " ".join(sorted(options)), file=sys.stderr)
+        return 2
     results = []
     totals = {t: [0, 0, 0, 0, 0] for t in START_TYPES}
+    fate_totals = {f: [0] * 9 for f in FATES}
     for path in argv:
         try:
             results.append((path, budget(path)))
             if with_episodes:
                 for t, c in episodes(path).items():
                     totals[t] = [a + b for a, b in zip(totals[t], c)]
+            if with_deaths:
+                for f, c in fates(path).items():
+                    fate_totals[f] = [a + b for a, b in zip(fate_totals[f], c)]
         except OSError as e:
             print(f"time_budget.py: {path}: {e.strerror}", file=sys.stderr)
             return 2
@@ -262,6 +339,12 @@ def main(argv):
             per = f"{steps / mated:.1f}" if mated else "-"
             failed = f"{in_range / (n - mated):.3f}" if n > mated else "-"
             print(f"| {t} | {n} | {mated / n:.3f} | {steps / n:.1f} | {per} | {waits / steps:.3f} | {failed} |")
+    if with_deaths:
+        print()
+        print("| lifetimes that | " + " | ".join(FATE_COLUMNS) + " |")
+        print("|---|" + "---|" * len(FATE_COLUMNS))
+        for f in FATES:
+            print(f"| {f} | " + " | ".join(fate_row(fate_totals[f])) + " |")
     return 0
 
 

@@ -1,8 +1,6 @@
 #!/usr/bin/python3
 """Tests of the analysis scripts (scripts/screen_table.py, compare_with_paper.py, curves_table.py, compare_jobs.py,
-time_budget.py) on
-hand-made inputs
-with hand-computed answers. Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3."""
+time_budget.py, deaths.py, edit_population.py, gene_probe.py) on hand-made inputs with hand-computed answers. Run by ctest (tests/CMakeLists.txt) with Debian's /usr/bin/python3."""
 import csv
 import gzip
 import json
@@ -37,11 +35,27 @@ def close(a, b, tol=1e-9):
     return abs(a - b) <= tol
 
 
+def rejected(main, args):
+    """Whether main(args) ends with exit status 2 and one line on stderr (the rule for bad input); stdout is
+    discarded."""
+    err = io.StringIO()
+    code = None
+    with redirect_stderr(err), redirect_stdout(io.StringIO()):
+        try:
+            code = main(args)
+        except SystemExit as e:
+            code = e.code
+    return code == 2 and len(err.getvalue().strip().splitlines()) == 1
+
+
 screen = load("screen_table")
 compare = load("compare_with_paper")
 curves = load("curves_table")
 jobs = load("compare_jobs")
 budget = load("time_budget")
+deaths = load("deaths")
+edit_population = load("edit_population")
+probe = load("gene_probe")
 
 # Two runs of 12 generations: run 0 has reproductive matings 0.1 g, run 1 0.1 g + 0.2; batteries 2 g and 2 g + 4.
 # The mean over runs of reproductive matings is 0.1 g + 0.1: first >= 0.5 at g = 4. Window 3..12 at G = 12:
@@ -189,15 +203,7 @@ check((n, within1, within2) == (7, 6, 6) and largest[1] == "batteries", "summary
 
 # Bad arguments end with one line on stderr and exit status 2.
 for bad in (["only_one"], ["--generations", "x", "a", "b"], ["--bogus", "a", "b"]):
-    err = io.StringIO()
-    code = None
-    with redirect_stderr(err):
-        try:
-            code = jobs.main(bad)
-        except SystemExit as e:
-            code = e.code
-    check(code == 2 and len(err.getvalue().strip().splitlines()) == 1,
-          "bad arguments %r: %r %r" % (bad, code, err.getvalue()))
+    check(rejected(jobs.main, bad), "compare_jobs.py, bad arguments %r" % bad)
 
 # time_budget: a replay of 2 frames, 2 robots, 1 battery, written by hand in the layout of docs/OUTPUTS.md.
 # Frame 0: robot 0 controlled, mating module, a tail LED and a battery in view, E 460; robot 1 controlled, foraging,
@@ -211,11 +217,12 @@ def robot_record(flags, energy, partner, sightings):
     return bytes(record)
 
 
-def write_replay(path, frames, compress=False, steps=None):
+def write_replay(path, frames, compress=False, steps=None, config=None, lifetimes=None):
     header = json.dumps({"format": "embevo-replay", "version": 1, "frames": len(frames), "robots": 2,
                          "batteries": 1, "frame_bytes": 4 + 8 + 2 * 64, "robot_bytes": 64,
-                         "config": {"robot": {"ir_port": [0.1, -0.02]},
-                                    "infrared": {"range": 1.0, "half_angle_deg": 30.0}}}).encode()
+                         "config": config or {"robot": {"ir_port": [0.1, -0.02]},
+                                              "infrared": {"range": 1.0, "half_angle_deg": 30.0}},
+                         "lifetimes": lifetimes or []}).encode()
     header += b" " * ((-(len(b"embevo-replay\n") + len(header) + 1)) % 4)
     steps = steps if steps is not None else range(len(frames))
     body = b"".join(struct.pack("<I", i) + struct.pack("<ff", 0.5, 0.5) + b"".join(f) for i, f in zip(steps, frames))
@@ -242,11 +249,7 @@ with tempfile.TemporaryDirectory() as d:
     with open(os.path.join(d, "other.txt"), "w") as f:
         f.write("hello\n")
     for bad in ("short.replay", "other.txt", "missing.replay"):
-        err = io.StringIO()
-        with redirect_stderr(err), redirect_stdout(io.StringIO()):
-            code = budget.main([os.path.join(d, bad)])
-        check(code == 2 and len(err.getvalue().strip().splitlines()) == 1,
-              "bad replay %s: %r %r" % (bad, code, err.getvalue()))
+        check(rejected(budget.main, [os.path.join(d, bad)]), "bad replay %s" % bad)
     out = io.StringIO()
     with redirect_stdout(out):
         budget.main([os.path.join(d, "a.replay"), os.path.join(d, "a.replay.gz")])
@@ -298,10 +301,160 @@ with tempfile.TemporaryDirectory() as d:
     check(code == 0 and "| tail LED only + battery | 1 | 1.000 | 2.0 | 2.0 | 0.500 | - |" in out.getvalue()
           and "| no robot | 1 | 0.000 | 1.0 | - | 0.000 | 1.000 |" in out.getvalue(),
           "the episodes table: " + out.getvalue())
+    check(rejected(budget.main, ["--episodes"]) and rejected(budget.main, ["--deaths", "--episodes"]),
+          "--episodes or --deaths without a replay")
+
+# time_budget --deaths: 4 frames of 2 robots, a 2.5 m arena, body radius 0.11 m (a wall within 0.12 m), greedy
+# below 0.001. Robot 0 (lifetime 0, tau 0: greedy) forages at (0.115, 1) against the left wall, never moves, sees
+# nothing in the not-seen state 0x82, and dies in frame 3: 4 steps, no capture, 4 foraging, 4 with no battery, 4
+# not seen, 4 against the wall, 3 blocked (frames 1-3; frame 0 has no previous pose). Robot 1 (lifetime 1, tau 0.5)
+# forages at (1, 1) and captures seeing a battery (frame 0), waits with the mating action (1: not blocked), runs
+# mating action 3 without moving (2: blocked), forages 5 cm further on in the not-visible state 0x80 seeing
+# nothing (3): 4 steps, 1 capture (25 per 100), 2 foraging, 1 with no battery, none not seen, none at a wall,
+# 1 blocked.
+def fate_record(lifetime, flags, pose, action=0, sightings=0, state=0):
+    record = bytearray(64)
+    struct.pack_into("<fff f I BBBb BB", record, 0, *pose, 300.0, lifetime, flags, action, 1, -1, sightings, state)
+    return bytes(record)
+
+
+wall, middle = (0.115, 1.0, 0.0), (1.0, 1.0, 0.0)
+fate_frames = [
+    [fate_record(0, 1, wall, 2, 0, 0x82), fate_record(1, 1 | 32, middle, 2, 1, 0)],
+    [fate_record(0, 1, wall, 2, 0, 0x82), fate_record(1, 1 | 8, middle, 0, 0, 1)],
+    [fate_record(0, 1, wall, 2, 0, 0x82), fate_record(1, 1 | 8, middle, 3, 0, 1)],
+    [fate_record(0, 1 | 128, wall, 2, 0, 0x82), fate_record(1, 1, (1.05, 1.0, 0.0), 2, 0, 0x80)],
+]
+fate_config = {"arena": {"width": 2.5, "height": 2.5}, "robot": {"body_radius": 0.11},
+               "learning": {"greedy_threshold": 0.001}}
+with tempfile.TemporaryDirectory() as d:
+    path = os.path.join(d, "f.replay")
+    write_replay(path, fate_frames, config=fate_config, lifetimes=[{"tau": 0.0}, {"tau": 0.5}])
+    got = budget.fates(path)
+    check(got == {"died": [1, 1, 4, 0, 4, 4, 4, 4, 3], "survived": [1, 0, 4, 1, 2, 1, 0, 0, 1]}, "fates: %r" % got)
+    out = io.StringIO()
+    with redirect_stdout(out):
+        code = budget.main(["--deaths", path])
+    check(code == 0 and "| died | 1 | 1.000 | 4 | 0.00 | 1.000 | 1.000 | 1.000 | 1.000 | 0.750 |" in out.getvalue()
+          and "| survived | 1 | 0.000 | 4 | 25.00 | 0.500 | 0.500 | 0.000 | 0.000 | 0.250 |" in out.getvalue(),
+          "the deaths table: " + out.getvalue())
+
+# deaths.py: generation 100 of two runs. Run 0: a greedy survivor (tau 0, 30 batteries, 4 reproductive matings)
+# and an agent that died without a capture (tau 0.02, 0, 1). Run 1: a greedy agent that died (tau 0, 3 batteries,
+# 0), survivors with tau 0.05 (40, 6) and tau 0.005 (20, 2). Died 2 of 5 = 0.4; per run 1/2 and 1/3, SE
+# stdev(0.5, 0.3333) / sqrt 2 = 0.0833; without a capture 1/5; batteries 93 / 5 = 18.6, survivors 90 / 3 = 30,
+# dead 1.5. The foraging potential's not-seen gene (v_foraging's last): survivors -0.1, -0.2, 0 (mean -0.1), the
+# dead -0.6, -0.2 (-0.4). Greedy: 2 of 5, half died, batteries 16.5, reproductive matings 2. Generation 150, saved
+# by run 0 only, is left out.
+def agent(tau, survived, batteries, repro, not_seen=0.0):
+    return {"genotype": [0.3, 0.1, not_seen, tau], "survived": survived, "batteries": batteries,
+            "reproductive_matings": repro}
+
+
+def saved(folder, run, generation, agents):
+    with open(os.path.join(folder, "populations", "embodied_run%03d_gen%04d.json" % (run, generation)), "w") as f:
+        json.dump({"run": run, "selection": "embodied", "generation": generation, "agents": agents,
+                   "segments": [{"name": "alpha", "offset": 0, "size": 1}, {"name": "v_foraging", "offset": 1, "size": 2},
+                                {"name": "tau", "offset": 3, "size": 1}]}, f)
+
+
+with tempfile.TemporaryDirectory() as d:
+    os.makedirs(os.path.join(d, "populations"))
+    saved(d, 0, 100, [agent(0.0, True, 30, 4, -0.1), agent(0.02, False, 0, 1, -0.6)])
+    saved(d, 1, 100, [agent(0.0, False, 3, 0, -0.2), agent(0.05, True, 40, 6, -0.2), agent(0.005, True, 20, 2, 0.0)])
+    saved(d, 0, 150, [agent(0.0, True, 1, 1)])
+    found = deaths.saved_populations(d)
+    check(set(found) == {("embodied", 100)}, "generations saved by every run: %r" % set(found))
+    s = deaths.summarize(found[("embodied", 100)])
+    check(s["agents"] == 5 and close(s["died"], 0.4) and close(s["died_se"], 0.0833333333, 1e-9)
+          and close(s["died_no_capture"], 0.2) and close(s["batteries"], 18.6) and close(s["batteries_alive"], 30)
+          and close(s["batteries_dead"], 1.5) and close(s["not_seen_alive"], -0.1) and close(s["not_seen_dead"], -0.4),
+          "deaths summary: %r" % s)
+    classes = deaths.by_tau(found[("embodied", 100)], 0.001)
+    check(classes["greedy"] == (0.4, 0.5, 16.5, 2.0) and classes["[threshold, 0.01)"] == (0.2, 0.0, 20.0, 2.0)
+          and classes["[0.01, 0.03)"] == (0.2, 1.0, 0.0, 1.0) and classes[">= 0.03"] == (0.2, 0.0, 40.0, 6.0),
+          "deaths by tau: %r" % classes)
+    out = io.StringIO()
+    with redirect_stdout(out):
+        code = deaths.main([d])
+    check(code == 0 and "| embodied | 100 | 2 × 2 | 0.400 ± 0.083 | 0.200 | 18.6 | 30.0 | 1.5 | -0.100 | -0.400 |" in out.getvalue(),
+          "the deaths table: " + out.getvalue())
+    for bad in ([os.path.join(d, "none")], ["--generations", "7", d], ["--generations", "x", d]):
+        check(rejected(deaths.main, bad), "deaths.py %r" % bad)
+
+# edit_population.py: --set tau=0 and --shift v=0.5 on a layout (v: 2 genes, tau: 1); the sets come first, so
+# --set v=1 --shift v=0.5 gives 1.5. Unknown segment, a malformed edit and an existing OUT end with one line.
+with tempfile.TemporaryDirectory() as d:
+    source = os.path.join(d, "in.json")
+    with open(source, "w") as f:
+        json.dump({"run": 0, "segments": [{"name": "v", "offset": 0, "size": 2}, {"name": "tau", "offset": 2, "size": 1}],
+                   "agents": [{"genotype": [0.1, -0.2, 0.3], "batteries": 5}, {"genotype": [0.0, 0.0, 0.7]}]}, f)
+    target = os.path.join(d, "out.json")
+    check(edit_population.main([source, target, "--set", "tau=0", "--shift", "v=0.5"]) == 0, "edit runs")
+    with open(target) as f:
+        edited = json.load(f)
+    check([a["genotype"] for a in edited["agents"]] == [[0.6, 0.3, 0.0], [0.5, 0.5, 0.0]]
+          and edited["agents"][0]["batteries"] == 5 and edited["run"] == 0, "edited genotypes: %r" % edited)
+    check(edit_population.main([source, os.path.join(d, "o2.json"), "--set", "v=1", "--shift", "v=0.5"]) == 0
+          and json.load(open(os.path.join(d, "o2.json")))["agents"][1]["genotype"] == [1.5, 1.5, 0.7],
+          "sets before shifts")
+    for bad in ([source, os.path.join(d, "o3.json"), "--set", "taux=0"], [source, target, "--set", "tau=0"],
+                [source, os.path.join(d, "o4.json"), "--shift", "tau"],
+                [os.path.join(d, "missing.json"), os.path.join(d, "o5.json")]):
+        check(rejected(edit_population.main, bad)
+              and not any(os.path.exists(os.path.join(d, "o%d.json" % k)) for k in (3, 4, 5)),
+              "edit_population.py %r" % bad)
+
+# gene_probe.py with a stand-in for learning_curves that writes a learning_curve.csv from the mean τ t of the
+# population it is given: bins 0-100 and 100-200 with 1 + t and 2 captures, alive 1 and 0.5 + t / 2, so that
+# curves_table.summarize gives captures 1 + t + 2 (0.5 + t / 2) = 2 + 2t, first bin 1 + t, last bin 2 per 100
+# steps, alive 0.5 + t / 2; it fails for t > 0.9. Populations with τ 0.2, 0.4 (t = 0.3) and 0, 0.2 (t = 0.1): as
+# evolved, captures 2.6 and 2.2, mean 2.4 ± stdev / sqrt 2 = 0.2, first bin 1.3 and 1.1, 1.2 ± 0.1; with
+# --set tau=0.5 both 3.0 (± 0).
+stand_in = """#!/usr/bin/python3
+import json, os, sys
+a = dict(zip(sys.argv[1::2], sys.argv[2::2]))
+p = json.load(open(a["--population"]))
+t = sum(g["genotype"][1] for g in p["agents"]) / len(p["agents"])
+if t > 0.9:
+    sys.exit("learning_curves: error: a test failure")
+os.makedirs(a["--out"])
+with open(os.path.join(a["--out"], "learning_curve.csv"), "w") as f:
+    f.write("bin_start,bin_end,captures_per_bin,captures_se,matings_per_bin,matings_se,alive_fraction\\n")
+    f.write("0,100,%r,0,0,0,1\\n100,200,2,0,0,0,%r\\n" % (1 + t, 0.5 + t / 2))
+"""
+with tempfile.TemporaryDirectory() as d:
+    program = os.path.join(d, "learning_curves")
+    with open(program, "w") as f:
+        f.write(stand_in)
+    os.chmod(program, 0o755)
+    sources = []
+    for k, taus in enumerate(([0.2, 0.4], [0.0, 0.2])):
+        sources.append(os.path.join(d, "p%d.json" % k))
+        with open(sources[-1], "w") as f:
+            json.dump({"segments": [{"name": "alpha", "offset": 0, "size": 1}, {"name": "tau", "offset": 1, "size": 1}],
+                       "agents": [{"genotype": [0.2, t]} for t in taus]}, f)
+    out = io.StringIO()
+    with redirect_stdout(out):
+        code = probe.main(["--out", os.path.join(d, "o"), "--learning-curves", program, "--variant",
+                           "half=--set tau=0.5"] + sources)
+    table = out.getvalue()
+    check(code == 0 and "| as evolved | 2.4 ± 0.2 | 0.00 ± 0.00 | 1.20 ± 0.10 | 2.00 ± 0.00 | 0.600 ± 0.050 |" in table
+          and "| half | 3.0 ± 0.0 | 0.00 ± 0.00 | 1.50 ± 0.00 | 2.00 ± 0.00 | 0.750 ± 0.000 |" in table,
+          "gene_probe table: " + table)
+    with open(os.path.join(d, "o", "half", "pop1", "population.json")) as f:
+        check([a["genotype"] for a in json.load(f)["agents"]] == [[0.2, 0.5], [0.2, 0.5]], "the edited population")
+    check(rejected(probe.main, ["--out", os.path.join(d, "o"), "--learning-curves", program] + sources),
+          "gene_probe.py: a folder that is not empty")
+    for bad in (["--variant", "x=--set"], ["--variant", "x=--keep tau=0"], ["--variant", "x=--set taux=0"],
+                ["--variant", "as evolved=--set tau=0"], ["--variant", "x=--set tau=0", "--variant", "x=--set tau=1"]):
+        check(rejected(probe.main, ["--out", os.path.join(d, "o2"), "--learning-curves", program] + bad + sources),
+              "gene_probe.py %r" % bad)
     err = io.StringIO()
     with redirect_stderr(err), redirect_stdout(io.StringIO()):
-        code = budget.main(["--episodes"])
-    check(code == 2 and len(err.getvalue().strip().splitlines()) == 1, "--episodes alone: %r" % err.getvalue())
+        code = probe.main(["--out", os.path.join(d, "o3"), "--learning-curves", program, "--variant",
+                           "one=--set tau=1"] + sources)
+    check(code == 1 and "a test failure" in err.getvalue(), "gene_probe.py, learning_curves fails: %r" % err.getvalue())
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))

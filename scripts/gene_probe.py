@@ -1,0 +1,116 @@
+#!/usr/bin/python3
+"""How would these genotypes learn if some of their genes were otherwise? Runs learning_curves on saved
+populations as they are and with genes changed in every agent, and prints one markdown table of the means over the
+populations (docs/RESULTS.md, "Who dies, and what it costs").
+
+Usage: gene_probe.py --out DIR [--trials N] [--seed S] [--learning-curves BIN] [--config FILE]
+                     [--variant 'NAME=EDITS' ...] POPULATION [POPULATION ...]
+
+EDITS are edit_population.py's --set SEGMENT=VALUE and --shift SEGMENT=DELTA, e.g. --variant 'greedy=--set tau=0'
+or --variant 'lifted=--set tau=0 --shift v_foraging=0.3 --shift v_mating=0.3'. The variant "as evolved" (no edit)
+always comes first. For each variant and population: the edited population is written to
+DIR/NAME/popK/population.json and `learning_curves --population it --trials N --seed S --out DIR/NAME/popK/curves`
+runs it (BIN: default build/examples/learning_curves; --config: the reading to test under, passed on). Per variant
+the table gives the mean over the populations ± its standard error (std / sqrt(populations)) of what
+curves_table.py reports for one: captures and matings per lifetime, the capture rate per 100 steps in the first
+and the last bin, and the share of test lifetimes alive at the end. DIR must be new or empty.
+Standard library only (Debian's /usr/bin/python3).
+"""
+import json
+import math
+import os
+import shlex
+import statistics
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import curves_table  # noqa: E402  (summarize)
+import edit_population  # noqa: E402  (edit, write_whole)
+from one_line_parser import OneLineParser  # noqa: E402
+
+AS_EVOLVED = "as evolved"
+
+
+def parse_variant(parser, text):
+    """(name, sets, shifts) from 'NAME=--set SEG=V --shift SEG=D ...'."""
+    name, sep, rest = text.partition("=")
+    tokens = shlex.split(rest)
+    if not sep or not name or name == AS_EVOLVED or "/" in name or len(tokens) % 2:
+        parser.error("--variant: expected 'NAME=--set SEGMENT=VALUE ...' with a new name, got %r" % text)
+    sets, shifts = [], []
+    for flag, item in zip(tokens[::2], tokens[1::2]):
+        if flag not in ("--set", "--shift"):
+            parser.error("--variant %s: expected --set or --shift, got %r" % (name, flag))
+        (sets if flag == "--set" else shifts).extend(edit_population.parse_edits(parser, [item], flag))
+    return name, sets, shifts
+
+
+def mean_se(values):
+    m = statistics.fmean(values)
+    return m, statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else float("nan")
+
+
+def main(argv):
+    parser = OneLineParser(prog="gene_probe.py", description="learning_curves on populations with genes changed.")
+    parser.add_argument("--out", required=True, help="a new or empty folder")
+    parser.add_argument("--trials", type=int, default=100, help="test lifetimes per population and variant")
+    parser.add_argument("--seed", type=int, default=1, help="learning_curves' master seed")
+    parser.add_argument("--learning-curves", default="build/examples/learning_curves", help="the program")
+    parser.add_argument("--config", help="a config file passed on to learning_curves")
+    parser.add_argument("--variant", action="append", default=[], help="NAME=EDITS")
+    parser.add_argument("populations", nargs="+", metavar="POPULATION")
+    args = parser.parse_args(argv)
+    variants = [(AS_EVOLVED, [], [])] + [parse_variant(parser, v) for v in args.variant]
+    if len({v[0] for v in variants}) != len(variants):
+        parser.error("--variant: the names must differ")
+    if os.path.isdir(args.out) and os.listdir(args.out):
+        print("gene_probe.py: %s: not empty (expected a new or empty folder)" % args.out, file=sys.stderr)
+        return 2
+    try:
+        sources = []
+        for path in args.populations:
+            with open(path) as f:
+                sources.append(json.load(f))
+        for name, sets, shifts in variants:  # every edit checked before any work
+            for population in sources:
+                edit_population.edit(json.loads(json.dumps(population)), sets, shifts)
+    except OSError as e:
+        print("gene_probe.py: %s: %s" % (e.filename, e.strerror), file=sys.stderr)
+        return 2
+    except (ValueError, KeyError, TypeError) as e:
+        print("gene_probe.py: %s" % (e.args[0] if isinstance(e, KeyError) else str(e).splitlines()[0]),
+              file=sys.stderr)
+        return 2
+    rows = []
+    for name, sets, shifts in variants:
+        results = []
+        for k, population in enumerate(sources):
+            folder = os.path.join(args.out, name.replace(" ", "_"), "pop%d" % k)
+            os.makedirs(folder)
+            edited = os.path.join(folder, "population.json")
+            edit_population.write_whole(edited, json.dumps(edit_population.edit(json.loads(json.dumps(population)),
+                                                                                sets, shifts)))
+            command = [args.learning_curves, "--population", edited, "--trials", str(args.trials), "--seed",
+                       str(args.seed), "--out", os.path.join(folder, "curves"), "--quiet"]
+            if args.config:
+                command += ["--config", args.config]
+            done = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            if done.returncode != 0:
+                lines = done.stderr.strip().splitlines()
+                print("gene_probe.py: %s failed: %s" % (args.learning_curves, lines[-1] if lines else done.returncode),
+                      file=sys.stderr)
+                return 1
+            results.append(curves_table.summarize(os.path.join(folder, "curves", "learning_curve.csv")))
+        rows.append((name, [mean_se([r[i] for r in results]) for i in (0, 1, 2, 4, 5)]))
+    print("| genotypes (%d populations × %d lifetimes) | captures per lifetime | matings per lifetime "
+          "| captures per 100 steps: first bin | last bin | alive at the end |" % (len(sources), args.trials))
+    print("|---|---|---|---|---|---|")
+    for name, cells in rows:
+        formats = ["%.1f ± %.1f", "%.2f ± %.2f", "%.2f ± %.2f", "%.2f ± %.2f", "%.3f ± %.3f"]
+        print("| %s | " % name + " | ".join(f % c for f, c in zip(formats, cells)) + " |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
