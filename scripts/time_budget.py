@@ -31,7 +31,9 @@ With --deaths, a table over all the files of the controlled steps by the fate of
 whose agent dies in the replay (flags bit 7) and the others. Per fate: lifetimes; the share of them greedy (tau
 below the config's learning.greedy_threshold, Section 3.5); their controlled steps; captures per 100 of them; the
 share in foraging; of the foraging steps, the share with no battery in view and the share in the not-seen state
-(state 0x82: no battery for more than three steps); the share of steps with the robot's centre within
+(state 0x82: no battery for more than three steps); of those not-seen steps, the share driving straight ahead and
+the share turning in place (the foraging actions of the config with equal positive and with opposite wheel
+speeds); the share of steps with the robot's centre within
 body_radius + 1 cm of a wall; and the share blocked: the pose unchanged from the robot's previous step (to 1 mm
 and 0.1 degree) under any action but the mating action (0, 0), which stands still by design.
 Standard library only (Debian's /usr/bin/python3).
@@ -215,21 +217,39 @@ FLAG_DEATH = 128
 STATE_NOT_SEEN = 0x82  # the running module's not-visible state 3: no target for more than three steps (Section 3.3)
 FATES = ["died", "survived"]
 FATE_COLUMNS = ["lifetimes", "greedy", "controlled steps", "captures / 100", "foraging share",
-                "foraging, no battery in view", "foraging, not seen > 3 steps", "against a wall", "blocked"]
+                "foraging, no battery in view", "foraging, not seen > 3 steps", "not seen: straight",
+                "not seen: turning in place", "against a wall", "blocked"]
+
+
+def foraging_action_kinds(task):
+    """(the foraging actions that drive straight ahead, those that turn in place), by their wheel speeds
+    (task.foraging_action_K of the config: equal and positive; opposite)."""
+    straight, in_place = set(), set()
+    k = 0
+    while "foraging_action_%d" % k in task:
+        left, right = task["foraging_action_%d" % k]
+        if left == right and left > 0:
+            straight.add(k)
+        elif left == -right and left != 0:
+            in_place.add(k)
+        k += 1
+    return straight, in_place
 
 
 def fates(path):
     """The controlled steps of one replay by the fate of their lifetime, the agents that die in the replay (flags
     bit 7) against the others: {fate: [lifetimes, greedy lifetimes (tau below learning.greedy_threshold), steps,
-    captures, foraging steps, foraging steps with no battery in view, foraging steps in the not-seen state, steps
-    with the robot's centre within body_radius + 1 cm of a wall, blocked steps (pose unchanged from the
-    previous step, to 1 mm and 0.1 degree, under any action but the mating action (0, 0), which stands still)]}."""
+    captures, foraging steps, foraging steps with no battery in view, foraging steps in the not-seen state, of
+    those the steps driving straight ahead and turning in place, steps with the robot's centre within
+    body_radius + 1 cm of a wall, blocked steps (pose unchanged from the previous step, to 1 mm and 0.1 degree,
+    under any action but the mating action (0, 0), which stands still)]}."""
     header, data, body = read_replay(path)
     config = header["config"]
     width, height = config["arena"]["width"], config["arena"]["height"]
     near = config["robot"]["body_radius"] + 0.01
     threshold = config["learning"]["greedy_threshold"]
-    per_lifetime = collections.defaultdict(lambda: [0] * 7)
+    straight, in_place = foraging_action_kinds(config["task"])
+    per_lifetime = collections.defaultdict(lambda: [0] * 9)
     died = set()
     previous = [None] * header["robots"]  # (step, pose) of the robot's previous record
     for step, records in frames(header, data, body):
@@ -245,15 +265,18 @@ def fates(path):
             if not record.flags & FLAG_MATING_MODULE:
                 c[2] += 1
                 c[3] += not record.sightings & SIGHT_BATTERY
-                c[4] += record.state == STATE_NOT_SEEN
-            c[5] += min(x, y, width - x, height - y) < near
+                if record.state == STATE_NOT_SEEN:
+                    c[4] += 1
+                    c[5] += record.action in straight
+                    c[6] += record.action in in_place
+            c[7] += min(x, y, width - x, height - y) < near
             waiting = record.flags & FLAG_MATING_MODULE and record.action == 0
             if moved_from is not None and not waiting:
                 turned = abs(math.remainder(heading - moved_from[2], 2 * math.pi))
-                c[6] += math.hypot(x - moved_from[0], y - moved_from[1]) < 1e-3 and turned < math.radians(0.1)
+                c[8] += math.hypot(x - moved_from[0], y - moved_from[1]) < 1e-3 and turned < math.radians(0.1)
             if record.flags & FLAG_DEATH:
                 died.add(record.lifetime)
-    counts = {f: [0] * 9 for f in FATES}
+    counts = {f: [0] * len(FATE_COLUMNS) for f in FATES}
     for lifetime, c in per_lifetime.items():
         total = counts["died" if lifetime in died else "survived"]
         total[0] += 1
@@ -265,13 +288,13 @@ def fates(path):
 
 def fate_row(c):
     """The table's cells of one fate's counts."""
-    lifetimes, greedy, steps, captures, foraging, no_battery, not_seen, wall, blocked = c
+    lifetimes, greedy, steps, captures, foraging, no_battery, not_seen, straight, in_place, wall, blocked = c
 
     def share(a, b):
         return f"{a / b:.3f}" if b else "-"
     return [str(lifetimes), share(greedy, lifetimes), str(steps), f"{100 * captures / steps:.2f}" if steps else "-",
-            share(foraging, steps), share(no_battery, foraging), share(not_seen, foraging), share(wall, steps),
-            share(blocked, steps)]
+            share(foraging, steps), share(no_battery, foraging), share(not_seen, foraging), share(straight, not_seen),
+            share(in_place, not_seen), share(wall, steps), share(blocked, steps)]
 
 
 def fmt(column, value):
@@ -298,7 +321,7 @@ def main(argv):
         return 2
     results = []
     totals = {t: [0, 0, 0, 0, 0] for t in START_TYPES}
-    fate_totals = {f: [0] * 9 for f in FATES}
+    fate_totals = {f: [0] * len(FATE_COLUMNS) for f in FATES}
     for path in argv:
         try:
             results.append((path, budget(path)))

@@ -306,12 +306,13 @@ with tempfile.TemporaryDirectory() as d:
 
 # time_budget --deaths: 4 frames of 2 robots, a 2.5 m arena, body radius 0.11 m (a wall within 0.12 m), greedy
 # below 0.001. Robot 0 (lifetime 0, tau 0: greedy) forages at (0.115, 1) against the left wall, never moves, sees
-# nothing in the not-seen state 0x82, and dies in frame 3: 4 steps, no capture, 4 foraging, 4 with no battery, 4
-# not seen, 4 against the wall, 3 blocked (frames 1-3; frame 0 has no previous pose). Robot 1 (lifetime 1, tau 0.5)
-# forages at (1, 1) and captures seeing a battery (frame 0), waits with the mating action (1: not blocked), runs
-# mating action 3 without moving (2: blocked), forages 5 cm further on in the not-visible state 0x80 seeing
-# nothing (3): 4 steps, 1 capture (25 per 100), 2 foraging, 1 with no battery, none not seen, none at a wall,
-# 1 blocked.
+# nothing in the not-seen state 0x82 driving straight (action 2, (250, 250)), and dies in frame 3: 4 steps, no
+# capture, 4 foraging, 4 with no battery, 4 not seen, all 4 straight, none turning in place, 4 against the wall, 3
+# blocked (frames 1-3; frame 0 has no previous pose). Robot 1 (lifetime 1, tau 0.5) forages at (1, 1) and
+# captures seeing a battery (frame 0), waits with the mating action (1: not blocked), runs mating action 3 without
+# moving (2: blocked), forages 5 cm further on in the not-seen state turning in place (action 4, (-167, 167))
+# and seeing nothing (3): 4 steps, 1 capture (25 per 100), 2 foraging, 1 with no battery, 1 not seen, turning in
+# place, none at a wall, 1 blocked.
 def fate_record(lifetime, flags, pose, action=0, sightings=0, state=0):
     record = bytearray(64)
     struct.pack_into("<fff f I BBBb BB", record, 0, *pose, 300.0, lifetime, flags, action, 1, -1, sightings, state)
@@ -323,20 +324,25 @@ fate_frames = [
     [fate_record(0, 1, wall, 2, 0, 0x82), fate_record(1, 1 | 32, middle, 2, 1, 0)],
     [fate_record(0, 1, wall, 2, 0, 0x82), fate_record(1, 1 | 8, middle, 0, 0, 1)],
     [fate_record(0, 1, wall, 2, 0, 0x82), fate_record(1, 1 | 8, middle, 3, 0, 1)],
-    [fate_record(0, 1 | 128, wall, 2, 0, 0x82), fate_record(1, 1, (1.05, 1.0, 0.0), 2, 0, 0x80)],
+    [fate_record(0, 1 | 128, wall, 2, 0, 0x82), fate_record(1, 1, (1.05, 1.0, 0.0), 4, 0, 0x82)],
 ]
 fate_config = {"arena": {"width": 2.5, "height": 2.5}, "robot": {"body_radius": 0.11},
-               "learning": {"greedy_threshold": 0.001}}
+               "learning": {"greedy_threshold": 0.001},
+               "task": {"foraging_action_%d" % k: a for k, a in enumerate([[167, -167], [250, 167], [250, 250],
+                                                                            [167, 250], [-167, 167]])}}
 with tempfile.TemporaryDirectory() as d:
     path = os.path.join(d, "f.replay")
     write_replay(path, fate_frames, config=fate_config, lifetimes=[{"tau": 0.0}, {"tau": 0.5}])
     got = budget.fates(path)
-    check(got == {"died": [1, 1, 4, 0, 4, 4, 4, 4, 3], "survived": [1, 0, 4, 1, 2, 1, 0, 0, 1]}, "fates: %r" % got)
+    check(got == {"died": [1, 1, 4, 0, 4, 4, 4, 4, 0, 4, 3], "survived": [1, 0, 4, 1, 2, 1, 1, 0, 1, 0, 1]},
+          "fates: %r" % got)
     out = io.StringIO()
     with redirect_stdout(out):
         code = budget.main(["--deaths", path])
-    check(code == 0 and "| died | 1 | 1.000 | 4 | 0.00 | 1.000 | 1.000 | 1.000 | 1.000 | 0.750 |" in out.getvalue()
-          and "| survived | 1 | 0.000 | 4 | 25.00 | 0.500 | 0.500 | 0.000 | 0.000 | 0.250 |" in out.getvalue(),
+    check(code == 0
+          and "| died | 1 | 1.000 | 4 | 0.00 | 1.000 | 1.000 | 1.000 | 1.000 | 0.000 | 1.000 | 0.750 |" in out.getvalue()
+          and "| survived | 1 | 0.000 | 4 | 25.00 | 0.500 | 0.500 | 0.500 | 0.000 | 1.000 | 0.000 | 0.250 |"
+          in out.getvalue(),
           "the deaths table: " + out.getvalue())
 
 # deaths.py: generation 100 of two runs. Run 0: a greedy survivor (tau 0, 30 batteries, 4 reproductive matings)
