@@ -53,6 +53,11 @@ def edit(population, sets, shifts):
     return population
 
 
+def one_line(error):
+    """The message of a failed read or edit, in one line: a KeyError's own text, else the first line."""
+    return error.args[0] if isinstance(error, KeyError) else str(error).splitlines()[0]
+
+
 def write_whole(path, text):
     temporary = "%s.tmp.%d" % (path, os.getpid())
     try:
@@ -86,8 +91,7 @@ def main(argv):
         print("edit_population.py: %s: %s" % (args.input, e.strerror), file=sys.stderr)
         return 2
     except (ValueError, KeyError, TypeError) as e:
-        message = e.args[0] if isinstance(e, KeyError) else str(e).splitlines()[0]
-        print("edit_population.py: %s: %s" % (args.input, message), file=sys.stderr)
+        print("edit_population.py: %s: %s" % (args.input, one_line(e)), file=sys.stderr)
         return 2
     write_whole(args.output, json.dumps(edited))
     return 0

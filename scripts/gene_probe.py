@@ -26,7 +26,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import curves_table  # noqa: E402  (summarize)
-import edit_population  # noqa: E402  (edit, write_whole)
+import edit_population  # noqa: E402  (edit, parse_edits, one_line, write_whole)
 from one_line_parser import OneLineParser  # noqa: E402
 
 AS_EVOLVED = "as evolved"
@@ -67,31 +67,30 @@ def main(argv):
     if os.path.isdir(args.out) and os.listdir(args.out):
         print("gene_probe.py: %s: not empty (expected a new or empty folder)" % args.out, file=sys.stderr)
         return 2
+    path = None
     try:
-        sources = []
+        texts = []
         for path in args.populations:
             with open(path) as f:
-                sources.append(json.load(f))
-        for name, sets, shifts in variants:  # every edit checked before any work
-            for population in sources:
-                edit_population.edit(json.loads(json.dumps(population)), sets, shifts)
+                texts.append(f.read())
+        # Every edit is made before any work, so a bad one stops the probe before it starts.
+        edited = {(name, k): json.dumps(edit_population.edit(json.loads(text), sets, shifts))
+                  for name, sets, shifts in variants for k, text in enumerate(texts)}
     except OSError as e:
-        print("gene_probe.py: %s: %s" % (e.filename, e.strerror), file=sys.stderr)
+        print("gene_probe.py: %s: %s" % (path, e.strerror), file=sys.stderr)
         return 2
     except (ValueError, KeyError, TypeError) as e:
-        print("gene_probe.py: %s" % (e.args[0] if isinstance(e, KeyError) else str(e).splitlines()[0]),
-              file=sys.stderr)
+        print("gene_probe.py: %s" % edit_population.one_line(e), file=sys.stderr)
         return 2
     rows = []
-    for name, sets, shifts in variants:
+    for name, _, _ in variants:
         results = []
-        for k, population in enumerate(sources):
+        for k in range(len(texts)):
             folder = os.path.join(args.out, name.replace(" ", "_"), "pop%d" % k)
             os.makedirs(folder)
-            edited = os.path.join(folder, "population.json")
-            edit_population.write_whole(edited, json.dumps(edit_population.edit(json.loads(json.dumps(population)),
-                                                                                sets, shifts)))
-            command = [args.learning_curves, "--population", edited, "--trials", str(args.trials), "--seed",
+            population = os.path.join(folder, "population.json")
+            edit_population.write_whole(population, edited[(name, k)])
+            command = [args.learning_curves, "--population", population, "--trials", str(args.trials), "--seed",
                        str(args.seed), "--out", os.path.join(folder, "curves"), "--quiet"]
             if args.config:
                 command += ["--config", args.config]
@@ -104,7 +103,7 @@ def main(argv):
             results.append(curves_table.summarize(os.path.join(folder, "curves", "learning_curve.csv")))
         rows.append((name, [mean_se([r[i] for r in results]) for i in (0, 1, 2, 4, 5)]))
     print("| genotypes (%d populations × %d lifetimes) | captures per lifetime | matings per lifetime "
-          "| captures per 100 steps: first bin | last bin | alive at the end |" % (len(sources), args.trials))
+          "| captures per 100 steps: first bin | last bin | alive at the end |" % (len(texts), args.trials))
     print("|---|---|---|---|---|---|")
     for name, cells in rows:
         formats = ["%.1f ± %.1f", "%.2f ± %.2f", "%.2f ± %.2f", "%.2f ± %.2f", "%.3f ± %.3f"]

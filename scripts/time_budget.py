@@ -28,13 +28,12 @@ half angle of the heading, both ways). An episode whose start or end the replay 
 last frame, or where its steps jump) is left out.
 
 With --deaths, a table over all the files of the controlled steps by the fate of their lifetime: the lifetimes
-whose agent dies in the replay (flags bit 7) and the others. Per fate: lifetimes; the share of them greedy (tau
+whose agent dies in the replay (flags bit 7) and the others ("did not die": in the replay). Per fate: lifetimes; the share of them greedy (tau
 below the config's learning.greedy_threshold, Section 3.5); their controlled steps; captures per 100 of them; the
 share in foraging; of the foraging steps, the share with no battery in view and the share in the not-seen state
 (state 0x82: no battery for more than three steps); of those not-seen steps, the share driving straight ahead and
 the share turning in place (the foraging actions of the config with equal positive and with opposite wheel
-speeds); the share of steps with the robot's centre within
-body_radius + 1 cm of a wall; and the share blocked: the pose unchanged from the robot's previous step (to 1 mm
+speeds); the share of steps with the robot's centre within body_radius + 1 cm of a wall; and the share blocked: the pose unchanged from the robot's previous step (to 1 mm
 and 0.1 degree) under any action but the mating action (0, 0), which stands still by design.
 Standard library only (Debian's /usr/bin/python3).
 """
@@ -215,7 +214,7 @@ def episodes(path):
 
 FLAG_DEATH = 128
 STATE_NOT_SEEN = 0x82  # the running module's not-visible state 3: no target for more than three steps (Section 3.3)
-FATES = ["died", "survived"]
+FATES = ["died", "did not die"]
 FATE_COLUMNS = ["lifetimes", "greedy", "controlled steps", "captures / 100", "foraging share",
                 "foraging, no battery in view", "foraging, not seen > 3 steps", "not seen: straight",
                 "not seen: turning in place", "against a wall", "blocked"]
@@ -249,7 +248,7 @@ def fates(path):
     near = config["robot"]["body_radius"] + 0.01
     threshold = config["learning"]["greedy_threshold"]
     straight, in_place = foraging_action_kinds(config["task"])
-    per_lifetime = collections.defaultdict(lambda: [0] * 9)
+    per_lifetime = collections.defaultdict(lambda: [0] * (len(FATE_COLUMNS) - 2))  # all but the first two
     died = set()
     previous = [None] * header["robots"]  # (step, pose) of the robot's previous record
     for step, records in frames(header, data, body):
@@ -278,7 +277,7 @@ def fates(path):
                 died.add(record.lifetime)
     counts = {f: [0] * len(FATE_COLUMNS) for f in FATES}
     for lifetime, c in per_lifetime.items():
-        total = counts["died" if lifetime in died else "survived"]
+        total = counts["died" if lifetime in died else "did not die"]
         total[0] += 1
         total[1] += header["lifetimes"][lifetime]["tau"] < threshold
         for i, v in enumerate(c):

@@ -334,14 +334,14 @@ with tempfile.TemporaryDirectory() as d:
     path = os.path.join(d, "f.replay")
     write_replay(path, fate_frames, config=fate_config, lifetimes=[{"tau": 0.0}, {"tau": 0.5}])
     got = budget.fates(path)
-    check(got == {"died": [1, 1, 4, 0, 4, 4, 4, 4, 0, 4, 3], "survived": [1, 0, 4, 1, 2, 1, 1, 0, 1, 0, 1]},
+    check(got == {"died": [1, 1, 4, 0, 4, 4, 4, 4, 0, 4, 3], "did not die": [1, 0, 4, 1, 2, 1, 1, 0, 1, 0, 1]},
           "fates: %r" % got)
     out = io.StringIO()
     with redirect_stdout(out):
         code = budget.main(["--deaths", path])
     check(code == 0
           and "| died | 1 | 1.000 | 4 | 0.00 | 1.000 | 1.000 | 1.000 | 1.000 | 0.000 | 1.000 | 0.750 |" in out.getvalue()
-          and "| survived | 1 | 0.000 | 4 | 25.00 | 0.500 | 0.500 | 0.500 | 0.000 | 1.000 | 0.000 | 0.250 |"
+          and "| did not die | 1 | 0.000 | 4 | 25.00 | 0.500 | 0.500 | 0.500 | 0.000 | 1.000 | 0.000 | 0.250 |"
           in out.getvalue(),
           "the deaths table: " + out.getvalue())
 
@@ -453,9 +453,10 @@ with tempfile.TemporaryDirectory() as d:
     check(rejected(probe.main, ["--out", os.path.join(d, "o"), "--learning-curves", program] + sources),
           "gene_probe.py: a folder that is not empty")
     for bad in (["--variant", "x=--set"], ["--variant", "x=--keep tau=0"], ["--variant", "x=--set taux=0"],
-                ["--variant", "as evolved=--set tau=0"], ["--variant", "x=--set tau=0", "--variant", "x=--set tau=1"]):
-        check(rejected(probe.main, ["--out", os.path.join(d, "o2"), "--learning-curves", program] + bad + sources),
-              "gene_probe.py %r" % bad)
+                ["--variant", "as evolved=--set tau=0"], ["--variant", "x=--set tau=0", "--variant", "x=--set tau=1"],
+                [os.path.join(d, "missing.json")]):
+        check(rejected(probe.main, ["--out", os.path.join(d, "o2"), "--learning-curves", program] + bad + sources)
+              and not os.path.exists(os.path.join(d, "o2")), "gene_probe.py %r" % bad)
     err = io.StringIO()
     with redirect_stderr(err), redirect_stdout(io.StringIO()):
         code = probe.main(["--out", os.path.join(d, "o3"), "--learning-curves", program, "--variant",
