@@ -74,12 +74,16 @@ def mean(values):
     return sum(values) / len(values) if values else float("nan")
 
 
+def died_share(agents):
+    return mean([0.0 if a["survived"] else 1.0 for a in agents])
+
+
 def summarize(by_run):
     """The first table's numbers for one scheme and generation: a dict."""
     agents = [a for run in by_run.values() for a in run]
     dead = [a for a in agents if not a["survived"]]
     alive = [a for a in agents if a["survived"]]
-    shares = [mean([0.0 if a["survived"] else 1.0 for a in run]) for run in by_run.values()]
+    shares = [died_share(run) for run in by_run.values()]
     se = statistics.stdev(shares) / math.sqrt(len(shares)) if len(shares) > 1 else float("nan")
     return {"runs": len(by_run), "agents": len(agents), "died": len(dead) / len(agents), "died_se": se,
             "died_no_capture": sum(1 for a in dead if a["batteries"] == 0) / len(agents),
@@ -94,7 +98,7 @@ def by_tau(by_run, threshold):
     groups = collections.defaultdict(list)
     for a in agents:
         groups[tau_class(a["tau"], threshold)].append(a)
-    return {c: (len(g) / len(agents), mean([0.0 if a["survived"] else 1.0 for a in g]),
+    return {c: (len(g) / len(agents), died_share(g),
                 mean([a["batteries"] for a in g]), mean([a["reproductive_matings"] for a in g]))
             for c, g in groups.items()}
 
