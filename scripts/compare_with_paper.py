@@ -123,6 +123,20 @@ def pearson_p_value(r, n):
     return incomplete_beta(df / 2.0, 0.5, df / (df + t * t))
 
 
+def lambda_matings_correlation(rows, selection, generations):
+    """Figure 9's statistic over a set of generations: (r, p, runs) of each run's mean λ (lambda_mean) against its
+    mean matings (matings_mean), both averaged over the given generations. With the last generation alone it is
+    the paper's; a window of generations averages out the single generation's sampling noise."""
+    lam, mat = defaultdict(list), defaultdict(list)
+    for r in rows:
+        if r["selection"] == selection and int(r["generation"]) in generations:
+            lam[r["run"]].append(float(r["lambda_mean"]))
+            mat[r["run"]].append(float(r["matings_mean"]))
+    runs = sorted(lam)
+    r = pearson([sum(lam[k]) / len(lam[k]) for k in runs], [sum(mat[k]) / len(mat[k]) for k in runs])
+    return r, pearson_p_value(r, len(runs)), len(runs)
+
+
 def stable_generation(series, fraction=0.95, window=10):
     """First generation after which the 10-generation moving mean stays above `fraction` of the final level."""
     gens = sorted(series)
@@ -216,10 +230,20 @@ def main():
     lines.append("| λ, first → last generation | ≈ 0.5 → 0.3; std ≈ 0.21 in the last half | %.2f → %.2f; std %.2f in the last half |"
                  % (lam[1], lam[last], sd))
     final = [r for r in rows if r["selection"] == s and int(r["generation"]) == last]
-    r = pearson([float(x["lambda_mean"]) for x in final], [float(x["matings_mean"]) for x in final])
+    r, p, n = lambda_matings_correlation(rows, s, {last})
     mat = [float(x["matings_mean"]) for x in final]
     lines.append("| correlation of run-mean λ and matings, last generation | r = −0.68 (p = 0.0009) | r = %.2f (p = %.2g) over %d runs |"
-                 % (r, pearson_p_value(r, len(final)), len(final)))
+                 % (r, p, n))
+    singles = [lambda_matings_correlation(rows, s, {g}) for g in range(max(1, last - 9), last + 1)]
+    rs = sorted(x[0] for x in singles)
+    lines.append("| the same in each of the last %d generations | — | r from %.2f to %.2f (median %.2f); r ≤ −0.4 with p < 0.05 in %d of them |"
+                 % (len(singles), rs[0], rs[-1], 0.5 * (rs[(len(rs) - 1) // 2] + rs[len(rs) // 2]),
+                    sum(1 for r, p, _ in singles if r <= -0.4 and p < 0.05)))
+    windows = [w for w in (10, 20, 50) if w <= last]
+    if windows:
+        cells = ["last %d: r = %.2f (p = %.2g)" % ((w,) + lambda_matings_correlation(rows, s, set(range(last - w + 1, last + 1)))[:2])
+                 for w in windows]
+        lines.append("| the same with λ and matings averaged over the last generations | — | %s |" % "; ".join(cells))
     lines.append("| matings per agent, last generation, range over runs | 8.1 to 12.4 | %.1f to %.1f |" % (min(mat), max(mat)))
 
     fig5 = os.path.join(out, "analysis", "fig5_selection_policy.csv")

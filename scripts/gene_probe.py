@@ -4,7 +4,7 @@ populations as they are and with genes changed in every agent, and prints one ma
 populations (docs/RESULTS.md, "Who dies, and what it costs").
 
 Usage: gene_probe.py --out DIR [--trials N] [--seed S] [--learning-curves BIN] [--config FILE]
-                     [--variant 'NAME=EDITS' ...] POPULATION [POPULATION ...]
+                     [--correlate SEGMENT] [--variant 'NAME=EDITS' ...] POPULATION [POPULATION ...]
 
 EDITS are edit_population.py's --set SEGMENT=VALUE and --shift SEGMENT=DELTA, e.g. --variant 'greedy=--set tau=0'
 or --variant 'lifted=--set tau=0 --shift v_foraging=0.3 --shift v_mating=0.3'. The variant "as evolved" (no edit)
@@ -13,7 +13,10 @@ DIR/NAME/popK/population.json and `learning_curves --population it --trials N --
 runs it (BIN: default build/examples/learning_curves; --config: the reading to test under, passed on). Per variant
 the table gives the mean over the populations ± its standard error (std / sqrt(populations)) of what
 curves_table.py reports for one: captures and matings per lifetime, the capture rate per 100 steps in the first
-and the last bin, and the share of test lifetimes alive at the end. DIR must be new or empty.
+and the last bin, and the share of test lifetimes alive at the end. With --correlate SEGMENT (a one-gene segment:
+alpha, gamma, lambda or tau), one more column: Pearson's r over the populations, with its two-sided p, of each
+population's mean of that gene as evolved (before any edit) against its matings per lifetime under the variant
+(Figure 9's statistic on fixed genotypes). DIR must be new or empty.
 Standard library only (Debian's /usr/bin/python3).
 """
 import json
@@ -25,6 +28,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import compare_with_paper  # noqa: E402  (pearson, pearson_p_value)
 import curves_table  # noqa: E402  (summarize)
 import edit_population  # noqa: E402  (edit, parse_edits, one_line, write_whole)
 from one_line_parser import OneLineParser  # noqa: E402
@@ -46,6 +50,16 @@ def parse_variant(parser, text):
     return name, sets, shifts
 
 
+def gene_mean(population, segment):
+    """The mean over a population's agents of a one-gene segment; KeyError naming a missing or longer one."""
+    layout = {s["name"]: (s["offset"], s["size"]) for s in population["segments"]}
+    if segment not in layout or layout[segment][1] != 1:
+        raise KeyError("--correlate: expected a one-gene segment of the population's layout (%s), got %r"
+                       % (", ".join(n for n, (_, size) in layout.items() if size == 1), segment))
+    offset = layout[segment][0]
+    return statistics.fmean(a["genotype"][offset] for a in population["agents"])
+
+
 def mean_se(values):
     m = statistics.fmean(values)
     return m, statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else float("nan")
@@ -59,6 +73,7 @@ def main(argv):
     parser.add_argument("--learning-curves", default="build/examples/learning_curves", help="the program")
     parser.add_argument("--config", help="a config file passed on to learning_curves")
     parser.add_argument("--variant", action="append", default=[], help="NAME=EDITS")
+    parser.add_argument("--correlate", metavar="SEGMENT", help="a one-gene segment: r of its mean against matings")
     parser.add_argument("populations", nargs="+", metavar="POPULATION")
     args = parser.parse_args(argv)
     variants = [(AS_EVOLVED, [], [])] + [parse_variant(parser, v) for v in args.variant]
@@ -76,6 +91,7 @@ def main(argv):
         # Every edit is made before any work, so a bad one stops the probe before it starts.
         edited = {(name, k): json.dumps(edit_population.edit(json.loads(text), sets, shifts))
                   for name, sets, shifts in variants for k, text in enumerate(texts)}
+        genes = [gene_mean(json.loads(text), args.correlate) for text in texts] if args.correlate else None
     except OSError as e:
         print("gene_probe.py: %s: %s" % (path, e.strerror), file=sys.stderr)
         return 2
@@ -101,13 +117,19 @@ def main(argv):
                       file=sys.stderr)
                 return 1
             results.append(curves_table.summarize(os.path.join(folder, "curves", "learning_curve.csv")))
-        rows.append((name, [mean_se([r[i] for r in results]) for i in (0, 1, 2, 4, 5)]))
+        cells = ["%.1f ± %.1f", "%.2f ± %.2f", "%.2f ± %.2f", "%.2f ± %.2f", "%.3f ± %.3f"]
+        cells = [f % mean_se([r[i] for r in results]) for f, i in zip(cells, (0, 1, 2, 4, 5))]
+        if genes:
+            r = compare_with_paper.pearson(genes, [result[1] for result in results])
+            p = compare_with_paper.pearson_p_value(r, len(genes))
+            cells.append("%.2f (p = %.2g)" % (r, p) if math.isfinite(r) and math.isfinite(p) else "—")
+        rows.append((name, cells))
     print("| genotypes (%d populations × %d lifetimes) | captures per lifetime | matings per lifetime "
-          "| captures per 100 steps: first bin | last bin | alive at the end |" % (len(texts), args.trials))
-    print("|---|---|---|---|---|---|")
+          "| captures per 100 steps: first bin | last bin | alive at the end |" % (len(texts), args.trials)
+          + (" r(mean %s as evolved, matings) |" % args.correlate if genes else ""))
+    print("|---|---|---|---|---|---|" + ("---|" if genes else ""))
     for name, cells in rows:
-        formats = ["%.1f ± %.1f", "%.2f ± %.2f", "%.2f ± %.2f", "%.2f ± %.2f", "%.3f ± %.3f"]
-        print("| %s | " % name + " | ".join(f % c for f, c in zip(formats, cells)) + " |")
+        print("| %s | " % name + " | ".join(cells) + " |")
     return 0
 
 

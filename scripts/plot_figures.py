@@ -84,13 +84,9 @@ def figure8(rows, out):
     plt.close(fig)
 
 
-def figure9(rows, out):
-    sel = [r for r in rows if r["selection"] == "embodied"] or rows
-    last = max(int(r["generation"]) for r in sel)
-    pts = [(float(r["lambda_mean"]), float(r["matings_mean"])) for r in sel if int(r["generation"]) == last]
-    fig, ax = plt.subplots(figsize=(5, 4))
+def lambda_matings_panel(ax, pts, title):
+    """One panel of Figure 9: a point per run and, with 3 or more, the least-squares line and r in the title."""
     ax.scatter([p[0] for p in pts], [p[1] for p in pts], facecolors="none", edgecolors="black")
-    title = "Figure 9: generation %d, %d runs" % (last, len(pts))
     if len(pts) >= 3:
         n = len(pts)
         mx = sum(p[0] for p in pts) / n
@@ -99,14 +95,30 @@ def figure9(rows, out):
         syy = sum((p[1] - my) ** 2 for p in pts)
         sxy = sum((p[0] - mx) * (p[1] - my) for p in pts)
         if sxx > 0 and syy > 0:
-            r = sxy / math.sqrt(sxx * syy)
             slope = sxy / sxx
             xs = [min(p[0] for p in pts), max(p[0] for p in pts)]
             ax.plot(xs, [my + slope * (x - mx) for x in xs], color="black")
-            title += ", r = %.2f" % r
+            title += ", r = %.2f" % (sxy / math.sqrt(sxx * syy))
     ax.set_xlabel("mean λ")
     ax.set_ylabel("mean matings per agent")
     ax.set_title(title, fontsize=9)
+
+
+def figure9(rows, out, window=20):
+    """Left: the paper's Figure 9 (each run's means in the last generation). Right: the same with each run's λ and
+    matings averaged over its last `window` generations, which averages out one generation's sampling noise."""
+    sel = [r for r in rows if r["selection"] == "embodied"] or rows
+    last = max(int(r["generation"]) for r in sel)
+    pts = [(float(r["lambda_mean"]), float(r["matings_mean"])) for r in sel if int(r["generation"]) == last]
+    first = max(1, last - window + 1)
+    by_run = defaultdict(list)
+    for r in sel:
+        if int(r["generation"]) >= first:
+            by_run[r["run"]].append((float(r["lambda_mean"]), float(r["matings_mean"])))
+    averaged = [(sum(x for x, _ in v) / len(v), sum(y for _, y in v) / len(v)) for v in by_run.values()]
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4), sharey=True)
+    lambda_matings_panel(axes[0], pts, "Figure 9: generation %d, %d runs" % (last, len(pts)))
+    lambda_matings_panel(axes[1], averaged, "means over generations %d-%d, %d runs" % (first, last, len(averaged)))
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig9_lambda_vs_matings.png"), dpi=110)
     plt.close(fig)

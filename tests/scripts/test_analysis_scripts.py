@@ -159,6 +159,26 @@ check(close(compare.pearson_p_value(0.0, 12), 1.0), "p of r = 0")
 check(close(compare.incomplete_beta(1, 1, 0.3), 0.3), "I_0.3(1, 1)")
 check(close(compare.incomplete_beta(3, 1, 0.5), 0.125), "I_0.5(3, 1)")
 
+# Figure 9's correlation over runs, from generations.csv rows. Three runs, generations 1-3: λ is 0.1 and 0.2 in
+# runs 0 and 1; run 2's is 0.3, 0.1, 0.5 (mean 0.3). Matings: (3, 2, 1) in generation 1, so r = -1 there;
+# (1, 2, 3) in generation 2, so generations 1-2 average to (2, 2, 2), whose r is undefined; (2, 2, 5) in
+# generation 3, so generations 1-3 average to (2, 2, 3) against λ (0.1, 0.2, 0.3): r = 0.1 / sqrt(0.02 · 2/3)
+# = sqrt(3)/2, and with one degree of freedom t = r / sqrt(1 - r²) = sqrt(3), p = 1 - (2/π) atan(sqrt(3)) = 1/3.
+# (Run 2's last λ alone, 0.5, would give r = 0.97.) The centralized row must not count.
+fig9_rows = [{"selection": "embodied", "run": str(k), "generation": str(g), "lambda_mean": str(lam),
+              "matings_mean": str(m)}
+             for g, lams, mats in ((1, (0.1, 0.2, 0.3), (3, 2, 1)), (2, (0.1, 0.2, 0.1), (1, 2, 3)),
+                                   (3, (0.1, 0.2, 0.5), (2, 2, 5)))
+             for k, (lam, m) in enumerate(zip(lams, mats))]
+fig9_rows.append({"selection": "centralized", "run": "0", "generation": "3", "lambda_mean": "9", "matings_mean": "-9"})
+r, p, n = compare.lambda_matings_correlation(fig9_rows, "embodied", {1})
+check(close(r, -1.0) and n == 3, "Figure 9 correlation, generation 1: %r" % ((r, p, n),))
+r, p, n = compare.lambda_matings_correlation(fig9_rows, "embodied", {1, 2})
+check(math.isnan(r), "Figure 9 correlation with no spread in matings: %r" % r)
+r, p, n = compare.lambda_matings_correlation(fig9_rows, "embodied", {1, 2, 3})
+check(close(r, math.sqrt(3) / 2) and close(p, 1 / 3, 1e-9) and n == 3,
+      "Figure 9 correlation over generations 1-3: %r" % ((r, p, n),))
+
 # Three bins of 100, 100 and 50 steps: capture rates 1, 2, 3 per robot and bin, alive 1, 0.5, 0.5. Per lifetime:
 # 1 + 2 * 0.5 + 3 * 0.5 = 3.5 captures; per 100 steps 1 in the first bin and 3 / 50 * 100 = 6 in the last, which
 # is also the "fourth" when there are only three.
@@ -414,20 +434,21 @@ with tempfile.TemporaryDirectory() as d:
 # gene_probe.py with a stand-in for learning_curves that writes a learning_curve.csv from the mean τ t of the
 # population it is given: bins 0-100 and 100-200 with 1 + t and 2 captures, alive 1 and 0.5 + t / 2, so that
 # curves_table.summarize gives captures 1 + t + 2 (0.5 + t / 2) = 2 + 2t, first bin 1 + t, last bin 2 per 100
-# steps, alive 0.5 + t / 2; it fails for t > 0.9. Populations with τ 0.2, 0.4 (t = 0.3) and 0, 0.2 (t = 0.1): as
-# evolved, captures 2.6 and 2.2, mean 2.4 ± stdev / sqrt 2 = 0.2, first bin 1.3 and 1.1, 1.2 ± 0.1; with
-# --set tau=0.5 both 3.0 (± 0).
+# steps, alive 0.5 + t / 2, and 10 (a - 0.2) matings in the first bin for the mean α a; it fails for t > 0.9.
+# Populations with τ 0.2, 0.4 (t = 0.3) and 0, 0.2 (t = 0.1), α 0.2: as evolved, captures 2.6 and 2.2, mean
+# 2.4 ± stdev / sqrt 2 = 0.2, first bin 1.3 and 1.1, 1.2 ± 0.1, no matings; with --set tau=0.5 both 3.0 (± 0).
 stand_in = """#!/usr/bin/python3
 import json, os, sys
 a = dict(zip(sys.argv[1::2], sys.argv[2::2]))
 p = json.load(open(a["--population"]))
 t = sum(g["genotype"][1] for g in p["agents"]) / len(p["agents"])
+m = 10 * (sum(g["genotype"][0] for g in p["agents"]) / len(p["agents"]) - 0.2)
 if t > 0.9:
     sys.exit("learning_curves: error: a test failure")
 os.makedirs(a["--out"])
 with open(os.path.join(a["--out"], "learning_curve.csv"), "w") as f:
     f.write("bin_start,bin_end,captures_per_bin,captures_se,matings_per_bin,matings_se,alive_fraction\\n")
-    f.write("0,100,%r,0,0,0,1\\n100,200,2,0,0,0,%r\\n" % (1 + t, 0.5 + t / 2))
+    f.write("0,100,%r,0,%r,0,1\\n100,200,2,0,0,0,%r\\n" % (1 + t, m, 0.5 + t / 2))
 """
 with tempfile.TemporaryDirectory() as d:
     program = os.path.join(d, "learning_curves")
@@ -462,6 +483,28 @@ with tempfile.TemporaryDirectory() as d:
         code = probe.main(["--out", os.path.join(d, "o3"), "--learning-curves", program, "--variant",
                            "one=--set tau=1"] + sources)
     check(code == 1 and "a test failure" in err.getvalue(), "gene_probe.py, learning_curves fails: %r" % err.getvalue())
+    # --correlate tau: three populations with mean τ 0.1, 0.2, 0.3 and mean α 0.3, 0.3, 0.5, so 1, 1, 3 matings:
+    # r = sqrt(3)/2 with p = 1/3 (as in the Figure 9 check above), from the τ as evolved also under --set tau=0.5
+    # (the edited τ, all 0.5, would leave r undefined); with --set alpha=0.2 no population mates: no r.
+    sources = []
+    for k, (alphas, tau) in enumerate((([0.3, 0.3], 0.1), ([0.4, 0.2], 0.2), ([0.5, 0.5], 0.3))):
+        sources.append(os.path.join(d, "c%d.json" % k))
+        with open(sources[-1], "w") as f:
+            json.dump({"segments": [{"name": "alpha", "offset": 0, "size": 1}, {"name": "tau", "offset": 1, "size": 1},
+                                    {"name": "v", "offset": 2, "size": 2}],
+                       "agents": [{"genotype": [a, tau, 0, 0]} for a in alphas]}, f)
+    out = io.StringIO()
+    with redirect_stdout(out):
+        code = probe.main(["--out", os.path.join(d, "o4"), "--learning-curves", program, "--correlate", "tau",
+                           "--variant", "half=--set tau=0.5", "--variant", "flat=--set alpha=0.2"] + sources)
+    lines = out.getvalue().splitlines()
+    check(code == 0 and lines[0].endswith("| alive at the end | r(mean tau as evolved, matings) |")
+          and lines[2].startswith("| as evolved | 2.4 ± 0.1 | 1.67 ± 0.67 |") and lines[2].endswith("| 0.87 (p = 0.33) |")
+          and lines[3].endswith("| 0.87 (p = 0.33) |") and lines[4].endswith("| 0.00 ± 0.00 | 1.20 ± 0.06 | 2.00 ± 0.00 | 0.600 ± 0.029 | — |"),
+          "gene_probe --correlate: %r" % lines)
+    for bad in ("v", "beta"):
+        check(rejected(probe.main, ["--out", os.path.join(d, "o5"), "--learning-curves", program, "--correlate", bad]
+                       + sources) and not os.path.exists(os.path.join(d, "o5")), "gene_probe.py --correlate %s" % bad)
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))
