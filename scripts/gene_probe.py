@@ -3,17 +3,18 @@
 populations as they are and with genes changed in every agent, and prints one markdown table of the means over the
 populations (docs/RESULTS.md, "Who dies, and what it costs").
 
-Usage: gene_probe.py --out DIR [--trials N] [--seed S] [--learning-curves BIN] [--config FILE]
+Usage: gene_probe.py --out DIR [--trials N] [--seed S] [--threads T] [--learning-curves BIN] [--config FILE]
                      [--correlate SEGMENT] [--variant 'NAME=EDITS' ...] POPULATION [POPULATION ...]
 
 EDITS are edit_population.py's --set SEGMENT=VALUE and --shift SEGMENT=DELTA, e.g. --variant 'greedy=--set tau=0'
 or --variant 'lifted=--set tau=0 --shift v_foraging=0.3 --shift v_mating=0.3'. The variant "as evolved" (no edit)
 always comes first. For each variant and population: the edited population is written to
-DIR/NAME/popK/population.json and `learning_curves --population it --trials N --seed S --out DIR/NAME/popK/curves`
-runs it (BIN: default build/examples/learning_curves; --config: the reading to test under, passed on). Per variant
-the table gives the mean over the populations ± its standard error (std / sqrt(populations)) of what
-curves_table.py reports for one: captures and matings per lifetime, the capture rate per 100 steps in the first
-and the last bin, and the share of test lifetimes alive at the end. With --correlate SEGMENT (a one-gene segment:
+DIR/NAME/popK/population.json and `learning_curves --population it --trials N --seed S --threads T --out
+DIR/NAME/popK/curves` runs it (BIN: default build/examples/learning_curves; --config: the reading to test under,
+passed on; the outputs do not depend on T). Per variant the table gives the mean over the populations ± its
+standard error (std / sqrt(populations)) of what curves_table.py reports for one: captures and matings per
+lifetime, the capture rate per 100 steps in the first and the last bin, and the share of test lifetimes alive at
+the end. With --correlate SEGMENT (a one-gene segment:
 alpha, gamma, lambda or tau), one more column: Pearson's r over the populations, with its two-sided p, of each
 population's mean of that gene as evolved (before any edit) against its matings per lifetime under the variant
 (Figure 9's statistic on fixed genotypes). DIR must be new or empty.
@@ -70,6 +71,7 @@ def main(argv):
     parser.add_argument("--out", required=True, help="a new or empty folder")
     parser.add_argument("--trials", type=int, default=100, help="test lifetimes per population and variant")
     parser.add_argument("--seed", type=int, default=1, help="learning_curves' master seed")
+    parser.add_argument("--threads", type=int, default=1, help="learning_curves' threads")
     parser.add_argument("--learning-curves", default="build/examples/learning_curves", help="the program")
     parser.add_argument("--config", help="a config file passed on to learning_curves")
     parser.add_argument("--variant", action="append", default=[], help="NAME=EDITS")
@@ -107,7 +109,8 @@ def main(argv):
             population = os.path.join(folder, "population.json")
             edit_population.write_whole(population, edited[(name, k)])
             command = [args.learning_curves, "--population", population, "--trials", str(args.trials), "--seed",
-                       str(args.seed), "--out", os.path.join(folder, "curves"), "--quiet"]
+                       str(args.seed), "--threads", str(args.threads), "--out", os.path.join(folder, "curves"),
+                       "--quiet"]
             if args.config:
                 command += ["--config", args.config]
             done = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)

@@ -446,6 +446,8 @@ m = 10 * (sum(g["genotype"][0] for g in p["agents"]) / len(p["agents"]) - 0.2)
 if t > 0.9:
     sys.exit("learning_curves: error: a test failure")
 os.makedirs(a["--out"])
+with open(os.path.join(a["--out"], "threads.txt"), "w") as f:
+    f.write(a["--threads"])
 with open(os.path.join(a["--out"], "learning_curve.csv"), "w") as f:
     f.write("bin_start,bin_end,captures_per_bin,captures_se,matings_per_bin,matings_se,alive_fraction\\n")
     f.write("0,100,%r,0,%r,0,1\\n100,200,2,0,0,0,%r\\n" % (1 + t, m, 0.5 + t / 2))
@@ -496,12 +498,18 @@ with tempfile.TemporaryDirectory() as d:
     out = io.StringIO()
     with redirect_stdout(out):
         code = probe.main(["--out", os.path.join(d, "o4"), "--learning-curves", program, "--correlate", "tau",
-                           "--variant", "half=--set tau=0.5", "--variant", "flat=--set alpha=0.2"] + sources)
+                           "--threads", "3", "--variant", "half=--set tau=0.5", "--variant", "flat=--set alpha=0.2"]
+                          + sources)
     lines = out.getvalue().splitlines()
     check(code == 0 and lines[0].endswith("| alive at the end | r(mean tau as evolved, matings) |")
           and lines[2].startswith("| as evolved | 2.4 ± 0.1 | 1.67 ± 0.67 |") and lines[2].endswith("| 0.87 (p = 0.33) |")
-          and lines[3].endswith("| 0.87 (p = 0.33) |") and lines[4].endswith("| 0.00 ± 0.00 | 1.20 ± 0.06 | 2.00 ± 0.00 | 0.600 ± 0.029 | — |"),
+          and lines[3].endswith("| 0.87 (p = 0.33) |")
+          and lines[4].endswith("| 0.00 ± 0.00 | 1.20 ± 0.06 | 2.00 ± 0.00 | 0.600 ± 0.029 | — |"),
           "gene_probe --correlate: %r" % lines)
+    with open(os.path.join(d, "o4", "flat", "pop2", "curves", "threads.txt")) as f:
+        check(f.read() == "3", "gene_probe passes --threads on")
+    with open(os.path.join(d, "o", "half", "pop0", "curves", "threads.txt")) as f:
+        check(f.read() == "1", "gene_probe's default: one thread")
     for bad in ("v", "beta"):
         check(rejected(probe.main, ["--out", os.path.join(d, "o5"), "--learning-curves", program, "--correlate", bad]
                        + sources) and not os.path.exists(os.path.join(d, "o5")), "gene_probe.py --correlate %s" % bad)
