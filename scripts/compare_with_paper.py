@@ -123,18 +123,23 @@ def pearson_p_value(r, n):
     return incomplete_beta(df / 2.0, 0.5, df / (df + t * t))
 
 
-def lambda_matings_correlation(rows, selection, generations):
-    """Figure 9's statistic over a set of generations: (r, p, runs) of each run's mean λ (lambda_mean) against its
-    mean matings (matings_mean), both averaged over the given generations. With the last generation alone it is
-    the paper's; a window of generations averages out the single generation's sampling noise."""
+def lambda_matings_points(rows, selection, generations):
+    """Figure 9's points: per run (in run order), its mean λ (lambda_mean) and mean matings (matings_mean), both
+    averaged over the given generations (the paper's: the last generation alone)."""
     lam, mat = defaultdict(list), defaultdict(list)
     for r in rows:
         if r["selection"] == selection and int(r["generation"]) in generations:
             lam[r["run"]].append(float(r["lambda_mean"]))
             mat[r["run"]].append(float(r["matings_mean"]))
-    runs = sorted(lam)
-    r = pearson([sum(lam[k]) / len(lam[k]) for k in runs], [sum(mat[k]) / len(mat[k]) for k in runs])
-    return r, pearson_p_value(r, len(runs)), len(runs)
+    return [(sum(lam[k]) / len(lam[k]), sum(mat[k]) / len(mat[k])) for k in sorted(lam)]
+
+
+def lambda_matings_correlation(rows, selection, generations):
+    """Figure 9's statistic over a set of generations: (r, p, runs) of lambda_matings_points. With the last
+    generation alone it is the paper's; a window of generations averages out one generation's sampling noise."""
+    points = lambda_matings_points(rows, selection, generations)
+    r = pearson([x for x, _ in points], [y for _, y in points])
+    return r, pearson_p_value(r, len(points)), len(points)
 
 
 def stable_generation(series, fraction=0.95, window=10):

@@ -14,10 +14,10 @@ DIR/NAME/popK/curves` runs it (BIN: default build/examples/learning_curves; --co
 passed on; the outputs do not depend on T). Per variant the table gives the mean over the populations ± its
 standard error (std / sqrt(populations)) of what curves_table.py reports for one: captures and matings per
 lifetime, the capture rate per 100 steps in the first and the last bin, and the share of test lifetimes alive at
-the end. With --correlate SEGMENT (a one-gene segment:
-alpha, gamma, lambda or tau), one more column: Pearson's r over the populations, with its two-sided p, of each
-population's mean of that gene as evolved (before any edit) against its matings per lifetime under the variant
-(Figure 9's statistic on fixed genotypes). DIR must be new or empty.
+the end. With --correlate SEGMENT (a one-gene segment: alpha, gamma, lambda or tau), one more column: Pearson's r
+over the populations, with its two-sided p, of each population's mean of that gene as evolved (before any edit)
+against its matings per lifetime under the variant (Figure 9's statistic on fixed genotypes). DIR must be new or
+empty.
 Standard library only (Debian's /usr/bin/python3).
 """
 import json

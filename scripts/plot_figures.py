@@ -13,6 +13,9 @@ from collections import defaultdict
 
 import matplotlib
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import compare_with_paper  # noqa: E402  (lambda_matings_points)
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -107,15 +110,11 @@ def lambda_matings_panel(ax, pts, title):
 def figure9(rows, out, window=20):
     """Left: the paper's Figure 9 (each run's means in the last generation). Right: the same with each run's λ and
     matings averaged over its last `window` generations, which averages out one generation's sampling noise."""
-    sel = [r for r in rows if r["selection"] == "embodied"] or rows
-    last = max(int(r["generation"]) for r in sel)
-    pts = [(float(r["lambda_mean"]), float(r["matings_mean"])) for r in sel if int(r["generation"]) == last]
+    scheme = "embodied" if any(r["selection"] == "embodied" for r in rows) else rows[0]["selection"]
+    last = max(int(r["generation"]) for r in rows if r["selection"] == scheme)
     first = max(1, last - window + 1)
-    by_run = defaultdict(list)
-    for r in sel:
-        if int(r["generation"]) >= first:
-            by_run[r["run"]].append((float(r["lambda_mean"]), float(r["matings_mean"])))
-    averaged = [(sum(x for x, _ in v) / len(v), sum(y for _, y in v) / len(v)) for v in by_run.values()]
+    pts = compare_with_paper.lambda_matings_points(rows, scheme, {last})
+    averaged = compare_with_paper.lambda_matings_points(rows, scheme, set(range(first, last + 1)))
     fig, axes = plt.subplots(1, 2, figsize=(9, 4), sharey=True)
     lambda_matings_panel(axes[0], pts, "Figure 9: generation %d, %d runs" % (last, len(pts)))
     lambda_matings_panel(axes[1], averaged, "means over generations %d-%d, %d runs" % (first, last, len(averaged)))
