@@ -8,6 +8,9 @@ IN is a survival output's populations/*.json. SEGMENT is a name of the file's ge
 v_foraging, v_mating, alpha, gamma, lambda, tau with the paper's layout, docs/genotype.md): --set gives every gene
 of the segment VALUE, --shift adds DELTA to every gene of it (adding the same DELTA to all of a module's shaping
 parameters v adds DELTA to its potential Φ everywhere, the normalized basis functions summing to 1: Eq. 9-10).
+SEGMENT[i] names the segment's gene i alone (from 0): v_foraging[14] is the foraging potential of the paper's
+not-visible state (3), "not visible for more than three time steps" (the RBF weights come first, then the
+not-visible states (1), (2), (3): docs/rbf_potential.md).
 The sets are applied before the shifts. Everything else of the file is kept; the agents' recorded figures
 (batteries, matings, ...) still describe the unchanged genotypes. OUT must not exist; it is written whole or
 not at all (a temporary beside it, renamed). Standard library only (Debian's /usr/bin/python3).
@@ -15,6 +18,7 @@ not at all (a temporary beside it, renamed). Standard library only (Debian's /us
 import json
 import math
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -36,19 +40,33 @@ def parse_edits(parser, items, flag):
     return edits
 
 
+def genes_named(segments, name):
+    """(offset, size) of SEGMENT or of SEGMENT[i], from {segment: (offset, size)}; KeyError naming what is
+    wrong."""
+    match = re.fullmatch(r"(.+)\[([0-9]+)\]", name)
+    segment, index = (match.group(1), int(match.group(2))) if match else (name, None)
+    if segment not in segments:
+        raise KeyError("no segment %r in the population's layout (it has: %s)" % (segment, ", ".join(segments)))
+    offset, size = segments[segment]
+    if index is None:
+        return offset, size
+    if index >= size:
+        raise KeyError("%s: segment %r has genes 0 to %d" % (name, segment, size - 1))
+    return offset + index, 1
+
+
 def edit(population, sets, shifts):
-    """The population with the edits applied to every agent's genotype; KeyError naming an unknown segment."""
+    """The population with the edits applied to every agent's genotype; KeyError naming an unknown segment or
+    gene."""
     segments = {s["name"]: (s["offset"], s["size"]) for s in population["segments"]}
-    for name, _ in sets + shifts:
-        if name not in segments:
-            raise KeyError("no segment %r in the population's layout (it has: %s)" % (name, ", ".join(segments)))
+    where = {name: genes_named(segments, name) for name, _ in sets + shifts}
     for agent in population["agents"]:
         genes = agent["genotype"]
         for name, value in sets:
-            offset, size = segments[name]
+            offset, size = where[name]
             genes[offset:offset + size] = [value] * size
         for name, delta in shifts:
-            offset, size = segments[name]
+            offset, size = where[name]
             genes[offset:offset + size] = [g + delta for g in genes[offset:offset + size]]
     return population
 

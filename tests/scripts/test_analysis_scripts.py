@@ -427,7 +427,13 @@ with tempfile.TemporaryDirectory() as d:
     check(edit_population.main([source, os.path.join(d, "o2.json"), "--set", "v=1", "--shift", "v=0.5"]) == 0
           and json.load(open(os.path.join(d, "o2.json")))["agents"][1]["genotype"] == [1.5, 1.5, 0.7],
           "sets before shifts")
+    # v[1] is v's second gene alone, tau[0] tau's only one.
+    check(edit_population.main([source, os.path.join(d, "o6.json"), "--set", "v[1]=2", "--shift", "tau[0]=0.1"]) == 0
+          and all(close(a, b) for got, want in zip([x["genotype"] for x in json.load(open(os.path.join(d, "o6.json")))["agents"]],
+                                                 [[0.1, 2, 0.4], [0.0, 2, 0.8]]) for a, b in zip(got, want)),
+          "one gene by index")
     for bad in ([source, os.path.join(d, "o3.json"), "--set", "taux=0"], [source, target, "--set", "tau=0"],
+                [source, os.path.join(d, "o3.json"), "--set", "v[2]=0"], [source, os.path.join(d, "o3.json"), "--set", "w[0]=0"],
                 [source, os.path.join(d, "o4.json"), "--shift", "tau"],
                 [os.path.join(d, "missing.json"), os.path.join(d, "o5.json")]):
         check(rejected(edit_population.main, bad)
