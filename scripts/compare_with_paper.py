@@ -142,6 +142,15 @@ def lambda_matings_correlation(rows, selection, generations):
     return r, pearson_p_value(r, len(points)), len(points)
 
 
+def single_generation_correlations(rows, selection, last, count=10):
+    """Figure 9's r in each of the generations last-count+1..last: (min, median, max, how many meet the
+    reproduction's target r <= -0.4 with p < 0.05)."""
+    singles = [lambda_matings_correlation(rows, selection, {g}) for g in range(max(1, last - count + 1), last + 1)]
+    rs = sorted(r for r, _, _ in singles)
+    median = 0.5 * (rs[(len(rs) - 1) // 2] + rs[len(rs) // 2])
+    return rs[0], median, rs[-1], sum(1 for r, p, _ in singles if r <= -0.4 and p < 0.05)
+
+
 def stable_generation(series, fraction=0.95, window=10):
     """First generation after which the 10-generation moving mean stays above `fraction` of the final level."""
     gens = sorted(series)
@@ -239,11 +248,9 @@ def main():
     mat = [float(x["matings_mean"]) for x in final]
     lines.append("| correlation of run-mean λ and matings, last generation | r = −0.68 (p = 0.0009) | r = %.2f (p = %.2g) over %d runs |"
                  % (r, p, n))
-    singles = [lambda_matings_correlation(rows, s, {g}) for g in range(max(1, last - 9), last + 1)]
-    rs = sorted(x[0] for x in singles)
+    low, median, high, meeting = single_generation_correlations(rows, s, last)
     lines.append("| the same in each of the last %d generations | — | r from %.2f to %.2f (median %.2f); r ≤ −0.4 with p < 0.05 in %d of them |"
-                 % (len(singles), rs[0], rs[-1], 0.5 * (rs[(len(rs) - 1) // 2] + rs[len(rs) // 2]),
-                    sum(1 for r, p, _ in singles if r <= -0.4 and p < 0.05)))
+                 % (min(10, last), low, high, median, meeting))
     windows = [w for w in (10, 20, 50) if w <= last]
     if windows:
         cells = ["last %d: r = %.2f (p = %.2g)" % ((w,) + lambda_matings_correlation(rows, s, set(range(last - w + 1, last + 1)))[:2])

@@ -181,6 +181,12 @@ check(len(points) == 3 and all(close(a, b) for point, want in zip(points, [(0.1,
 r, p, n = compare.lambda_matings_correlation(fig9_rows, "embodied", {1, 2, 3})
 check(close(r, math.sqrt(3) / 2) and close(p, 1 / 3, 1e-9) and n == 3,
       "Figure 9 correlation over generations 1-3: %r" % ((r, p, n),))
+# Each of generations 1-3 alone: r = -1 (p = 0, meets r <= -0.4 with p < 0.05); generation 2's λ 0.1, 0.2, 0.1
+# against 1, 2, 3 has deviations (-1, 2, -1) / 30 and (-1, 0, 1), sxy = 0, so r = 0; generation 3's 0.97 (above):
+# min -1, median 0, max 0.97, one meeting the target.
+low, median, high, meeting = compare.single_generation_correlations(fig9_rows, "embodied", 3)
+check(close(low, -1.0) and close(median, 0.0, 1e-12) and close(high, 0.9707253433941508, 1e-12) and meeting == 1,
+      "Figure 9 single generations: %r" % ((low, median, high, meeting),))
 
 # Three bins of 100, 100 and 50 steps: capture rates 1, 2, 3 per robot and bin, alive 1, 0.5, 0.5. Per lifetime:
 # 1 + 2 * 0.5 + 3 * 0.5 = 3.5 captures; per 100 steps 1 in the first bin and 3 / 50 * 100 = 6 in the last, which
