@@ -262,7 +262,12 @@ class CommandLine {
     return true;
   }
 
-  [[nodiscard]] bool given(const std::string& flag) const { return app_.count(flag) > 0; }
+  // Whether `flag` was on the command line; false for a flag this program does not have (CLI11's count() would
+  // throw OptionNotFound: bounds has no --generations, yet check() asks about every model flag).
+  [[nodiscard]] bool given(const std::string& flag) const {
+    const CLI::Option* option = app_.get_option_no_throw(flag);
+    return option != nullptr && option->count() > 0;
+  }
 
   // The options given whose names start with `prefix`, each once, in the order of the command line.
   [[nodiscard]] std::vector<std::string> given_in_order(const std::string& prefix) const {

@@ -130,6 +130,31 @@ TEST_CASE("programs: generated bad command lines exit 2 with one line and leave 
   CHECK(ran >= 200);
 }
 
+// A combination rule broken on a key that a model flag sets (evolution.generations, --generations) must be
+// reported as the file's, also by the programs that have no such flag: the check for "was it set by a flag?" once
+// asked CLI11 about --generations there, and the programs reported "--generations not found" instead.
+TEST_CASE("programs: a bad combination on a key of a flag the program lacks names the file and the key",
+          "[programs]") {
+  const embevo_test::ScratchDir dir("programs-flagless-key");
+  const std::string text =
+      R"({"evolution": {"generations": 1000000, "agents_per_robot": 1000, "time_sharing_steps": 100000},)"
+      R"( "run": {"runs": 10000}})";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> programs = {
+      {"transfer",
+       {"--config", "c.json", "--phase1", "1", "--phase2", "1", "--trials", "1", "--out", "out", "--quiet"}},
+      {"bounds", {"--config", "c.json", "--lifetimes", "1", "--out", "out", "--quiet"}},
+      {"scene", {"--config", "c.json", "--steps", "1", "--file", "scene.json"}},
+  };
+  for (const auto& [program, args] : programs) {
+    (void)dir.file("c.json", text);
+    const Outcome o = run(program, args, dir.path);
+    INFO(program << ": " << o.stderr_text);
+    CHECK(judge(program, o, "error: c.json: evolution.generations: ", dir.path, 1).empty());
+    std::filesystem::remove_all(dir.path);
+    std::filesystem::create_directories(dir.path);
+  }
+}
+
 TEST_CASE("programs: a sample of the generated malformed configs exit 2 with one line naming the file and the key, "
           "and leave nothing", "[programs]") {
   const auto all = embevo_test::malformed_configs(20110419);
