@@ -83,6 +83,8 @@ singles=(
   'occlusion|{"vision":{"occlusion":true}}'
   'falloff_geometric|{"vision":{"falloff":"geometric"}}'
   'face_visible_60|{"vision":{"face_visible_half_angle_deg":60}}'
+  'tail_led_behind|{"vision":{"tail_led_visible_half_angle_deg":90}}'
+  'tail_led_135|{"vision":{"tail_led_visible_half_angle_deg":135}}'
   'mating_target_nearest|{"encoder":{"mating_target":"nearest"}}'
   'selector_beyond_range|{"encoder":{"selector_beyond_range_not_visible":true}}'
   'selector_distance_proportional|{"encoder":{"selector_distance":"proportional"}}'

@@ -42,6 +42,10 @@ struct VisionConfig {
   // The face is a flat front panel: the observer's camera must lie within this angle of the observed robot's
   // heading, seen from the face. 90° = anywhere in front of the face's plane.
   double face_visible_half_angle = degrees(90.0);
+  // The tail LED sits on top of the rear: the observer's camera must lie within this angle of the observed
+  // robot's rear direction (its heading + 180°), seen from the LED. 180° (the default) = from every direction,
+  // the idealized simulator of §5; 90° = only from behind the robot, as if its front hid the LED.
+  double tail_led_visible_half_angle = degrees(180.0);
   double angle_noise_sd = degrees(1.0);  // rad: Gaussian noise on every reported angle (Section 3.2)
   double distance_noise_sd = 0.02;       // m: Gaussian noise on every reported distance (Section 3.2)
   RangeFalloff falloff = RangeFalloff::linear;
@@ -70,6 +74,8 @@ inline void validate(const VisionConfig& c) {
     fail("face_range", "a finite value >= edge_range", c.face_range);
   if (!(c.face_visible_half_angle >= 0.0 && c.face_visible_half_angle <= std::numbers::pi))
     fail("face_visible_half_angle", "a value in [0, pi] rad", c.face_visible_half_angle);
+  if (!(c.tail_led_visible_half_angle >= 0.0 && c.tail_led_visible_half_angle <= std::numbers::pi))
+    fail("tail_led_visible_half_angle", "a value in [0, pi] rad", c.tail_led_visible_half_angle);
   if (!(std::isfinite(c.angle_noise_sd) && c.angle_noise_sd >= 0.0))
     fail("angle_noise_sd", "a finite value >= 0 rad", c.angle_noise_sd);
   if (!(std::isfinite(c.distance_noise_sd) && c.distance_noise_sd >= 0.0))
@@ -116,12 +122,18 @@ struct VisionCosines {
   AngleBound field_of_view;
   AngleBound full_range;
   AngleBound face_visible;
+  AngleBound tail_led_visible;
+  bool tail_led_all_round;    // tail_led_visible_half_angle >= pi: no test at all (not even a rounded one)
   double inverse_band_width;  // 1 / (field_of_view_half_angle - full_range_half_angle)
 };
 
 inline VisionCosines vision_cosines(const VisionConfig& c) noexcept {
-  return {AngleBound(c.field_of_view_half_angle), AngleBound(c.full_range_half_angle),
-          AngleBound(c.face_visible_half_angle), 1.0 / (c.field_of_view_half_angle - c.full_range_half_angle)};
+  return {AngleBound(c.field_of_view_half_angle),
+          AngleBound(c.full_range_half_angle),
+          AngleBound(c.face_visible_half_angle),
+          AngleBound(c.tail_led_visible_half_angle),
+          c.tail_led_visible_half_angle >= std::numbers::pi,
+          1.0 / (c.field_of_view_half_angle - c.full_range_half_angle)};
 }
 
 // detection_range with 1 / (field_of_view_half_angle - full_range_half_angle) given.
@@ -166,6 +178,15 @@ inline bool face_turned_towards(Vec2 face_world, Vec2 heading_dir, Vec2 viewpoin
                                 const AngleBound& face_visible) noexcept {
   const Vec2 to_viewpoint = viewpoint - face_world;
   return face_visible.admits(to_viewpoint.dot(heading_dir), to_viewpoint.norm_squared());
+}
+
+// Whether `viewpoint` lies within tail_led_visible_half_angle of the rear direction −`heading_dir`, seen from
+// the tail LED at `led_world` (always, for a half angle of 180°).
+inline bool tail_led_turned_towards(Vec2 led_world, Vec2 heading_dir, Vec2 viewpoint,
+                                    const VisionCosines& k) noexcept {
+  if (k.tail_led_all_round) return true;
+  const Vec2 to_viewpoint = viewpoint - led_world;
+  return k.tail_led_visible.admits(-to_viewpoint.dot(heading_dir), to_viewpoint.norm_squared());
 }
 
 // Two independent standard normal variates from one accepted point of Marsaglia's polar method: a sighting
@@ -328,7 +349,10 @@ Percept perceive_from(int self, const Bodies& robots, std::span<const std::uint8
     if (r == static_cast<std::size_t>(self)) continue;
     if ((robots.position(r) - camera.origin).norm_squared() > reach * reach) continue;
     const BodyPoints other = robots.body(r);
-    if (tail_led_on[r] && !hidden(other.tail_led, r)) tail.offer(camera.to_local(other.tail_led), c, k);
+    if (tail_led_on[r] && tail_led_turned_towards(other.tail_led, other.heading_direction, camera.origin, k) &&
+        !hidden(other.tail_led, r)) {
+      tail.offer(camera.to_local(other.tail_led), c, k);
+    }
     if (face_turned_towards(other.face, other.heading_direction, camera.origin, k.face_visible) &&
         !hidden(other.face, r)) {
       face.offer(camera.to_local(other.face), c, k);
@@ -383,7 +407,7 @@ class Vision {
 
 // The noise-free sighting of one target point (a battery, or a tail LED) by the observer's camera: visible when
 // within the field of view and no farther than detection_range(|angle|, central_range). The face's extra
-// condition (seen from the front only) is face_visible_from's.
+// condition (seen from the front only) is face_visible_from's, the tail LED's tail_led_visible_from's.
 [[nodiscard]] inline Sighting look_at(const Pose& observer, const RobotGeometry& geometry, Vec2 target_world,
                                       double central_range, const VisionConfig& c) noexcept {
   const BodyPoints me = body_points(observer, geometry);
@@ -391,6 +415,14 @@ class Vision {
   detail::Closest closest(central_range);
   closest.offer(camera.to_local(target_world), c, detail::vision_cosines(c));
   return closest.sighting();
+}
+
+// Whether the tail LED of `observed` can be seen from `viewpoint` (a camera position in the world): from within
+// tail_led_visible_half_angle of the observed robot's rear direction (from everywhere by default).
+[[nodiscard]] inline bool tail_led_visible_from(const Pose& observed, const RobotGeometry& geometry, Vec2 viewpoint,
+                                                const VisionConfig& c) noexcept {
+  const BodyPoints other = body_points(observed, geometry);
+  return detail::tail_led_turned_towards(other.tail_led, other.heading_direction, viewpoint, detail::vision_cosines(c));
 }
 
 // Whether the face of `observed` is turned towards `viewpoint` (a camera position in the world): the face is
@@ -402,13 +434,14 @@ class Vision {
                                      detail::AngleBound(c.face_visible_half_angle));
 }
 
-// What robot `self` sees (Sections 3.1, 3.2): the closest visible battery, tail LED (of a robot whose LED is
-// on) and face (of a robot turned towards the camera), each closest by true distance (an exact tie: the
-// higher index); then Gaussian noise is added to the angle and the distance of each visible one, one normal
-// pair per sighting in the order battery, tail, face. Noise may carry a reported angle past ±75° or a
-// distance below 0: the encoders clamp. Occlusion only with VisionConfig::occlusion. No allocation; atan2
-// only for the chosen targets and for candidates in the 45°-75° falloff band. The configuration is not
-// validated here and its cosines are recomputed per call: the simulation's hot path uses Vision.
+// What robot `self` sees (Sections 3.1, 3.2): the closest visible battery, tail LED (of a robot whose LED is on and,
+// unless the LED is visible all round, whose rear is turned towards the camera) and face (of a robot turned towards
+// the camera), each closest by true distance (an exact tie: the higher index); then Gaussian noise is added to the
+// angle and the distance of each visible one, one normal pair per sighting in the order battery, tail, face. Noise
+// may carry a reported angle past ±75° or a distance below 0: the encoders clamp. Occlusion only with
+// VisionConfig::occlusion. No allocation; atan2 only for the chosen targets and for candidates in the 45°-75°
+// falloff band. The configuration is not validated here and its cosines are recomputed per call: the simulation's
+// hot path uses Vision.
 template <embevo::RandomEngine64 G>
 [[nodiscard]] Percept perceive(int self, std::span<const Pose> robots, std::span<const std::uint8_t> tail_led_on,
                                std::span<const Vec2> batteries, const RobotGeometry& geometry, const VisionConfig& c,

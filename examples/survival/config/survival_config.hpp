@@ -314,6 +314,8 @@ inline void describe(ConfigBinder& root, SurvivalConfig& c) {
     b.number("edge_range", v.edge_range, above(0.0, 100.0), {"range of every target at the field's edge, m", "3.1"});
     b.angle_degrees("face_visible_half_angle_deg", v.face_visible_half_angle, closed(0.0, 180.0),
                     {"a face is seen from within this angle of its robot's heading", "ours"});
+    b.angle_degrees("tail_led_visible_half_angle_deg", v.tail_led_visible_half_angle, closed(0.0, 180.0),
+                    {"a tail LED is seen from within this angle of its robot's rear (180: from everywhere)", "ours"});
     b.angle_degrees("angle_noise_sd_deg", v.angle_noise_sd, closed(0.0, 90.0),
                     {"Gaussian noise on every reported angle", "3.2"});
     b.number("distance_noise_sd", v.distance_noise_sd, closed(0.0, 10.0),

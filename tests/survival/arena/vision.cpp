@@ -51,6 +51,13 @@ Pose robot_with_tail_at(Vec2 tail, double heading) {
   return {tail + Vec2{std::cos(heading), std::sin(heading)} * (-geometry.tail_led.x), heading};
 }
 
+// A robot whose tail LED is at `tail` and whose rear direction (heading + 180°) is `off_deg` from the direction
+// from the LED to `viewpoint`: 0 = the viewpoint straight behind it, 180 = straight ahead of it.
+Pose robot_with_rear_towards(Vec2 tail, Vec2 viewpoint, double off_deg) {
+  const Vec2 to_view = viewpoint - tail;
+  return robot_with_tail_at(tail, std::atan2(to_view.y, to_view.x) + std::numbers::pi + degrees(off_deg));
+}
+
 // What robot 0 sees.
 Percept see(std::span<const Pose> robots, std::span<const std::uint8_t> leds, std::span<const Vec2> batteries,
             const VisionConfig& c = noise_free(), std::uint64_t seed = 1) {
@@ -268,6 +275,43 @@ TEST_CASE("face: seen only from in front of the other robot") {
   const Percept away = robot_seen(robot_with_face_at(face, camera, 180.0), true);
   CHECK_FALSE(away.face.visible);
   CHECK(away.tail.visible);
+}
+
+TEST_CASE("tail LED: seen from every direction by default, only from behind with a narrower half angle") {
+  const Vec2 camera = observer.to_world(geometry.camera);
+  const Vec2 tail = seen_at(observer, -10.0, 0.9);
+  for (const double side : {1.0, -1.0}) {
+    CAPTURE(side);
+    // Default 180°: from behind, from the side and from straight ahead (beyond the face's 0.8 m range).
+    for (const double off : {0.0, 89.0, 91.0, 179.0}) {
+      CAPTURE(off);
+      CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * off), true).tail.visible);
+      CHECK(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * off), geometry, camera,
+                                  VisionConfig{}));
+    }
+    // 90°: only from behind the robot (the half-plane behind its rear).
+    VisionConfig behind = noise_free();
+    behind.tail_led_visible_half_angle = degrees(90.0);
+    CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * 0.0), true, behind).tail.visible);
+    CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * 89.0), true, behind).tail.visible);
+    CHECK_FALSE(robot_seen(robot_with_rear_towards(tail, camera, side * 91.0), true, behind).tail.visible);
+    CHECK_FALSE(robot_seen(robot_with_rear_towards(tail, camera, side * 179.0), true, behind).tail.visible);
+    CHECK(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * 89.0), geometry, camera, behind));
+    CHECK_FALSE(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * 91.0), geometry, camera, behind));
+    // 135°: all but a 90° cone ahead of the robot.
+    VisionConfig wide = noise_free();
+    wide.tail_led_visible_half_angle = degrees(135.0);
+    CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * 134.0), true, wide).tail.visible);
+    CHECK_FALSE(robot_seen(robot_with_rear_towards(tail, camera, side * 136.0), true, wide).tail.visible);
+  }
+  // The rule hides only the LED: a robot facing the camera at 0.5 m shows its face with the LED hidden.
+  VisionConfig behind = noise_free();
+  behind.tail_led_visible_half_angle = degrees(90.0);
+  const Vec2 face = seen_at(observer, 10.0, 0.5);
+  const Percept facing = robot_seen(robot_with_face_at(face, camera, 0.0), true, behind);
+  CHECK(facing.face.visible);
+  CHECK_FALSE(facing.tail.visible);
+  CHECK(robot_seen(robot_with_face_at(face, camera, 0.0), true).tail.visible);
 }
 
 TEST_CASE("a robot never sees its own face or tail LED") {
@@ -588,6 +632,11 @@ TEST_CASE("invalid vision configurations are rejected, naming the parameter") {
   c = VisionConfig{};
   c.face_visible_half_angle = 4.0;
   CHECK(message_of(c).find("face_visible_half_angle") != std::string::npos);
+  c = VisionConfig{};
+  c.tail_led_visible_half_angle = -0.1;
+  CHECK(message_of(c).find("tail_led_visible_half_angle") != std::string::npos);
+  c.tail_led_visible_half_angle = 4.0;
+  CHECK(message_of(c).find("tail_led_visible_half_angle") != std::string::npos);
   c = VisionConfig{};
   c.battery_range = std::numeric_limits<double>::infinity();
   CHECK(message_of(c).find("battery_range") != std::string::npos);

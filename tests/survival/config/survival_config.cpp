@@ -214,6 +214,7 @@ TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[surviv
     CHECK(back.vision.field_of_view_half_angle == paper.vision.field_of_view_half_angle);
     CHECK(back.vision.full_range_half_angle == paper.vision.full_range_half_angle);
     CHECK(back.vision.face_visible_half_angle == paper.vision.face_visible_half_angle);
+    CHECK(back.vision.tail_led_visible_half_angle == paper.vision.tail_led_visible_half_angle);
     CHECK(back.vision.angle_noise_sd == paper.vision.angle_noise_sd);
     CHECK(back.infrared.half_angle == paper.infrared.half_angle);
     CHECK(back.encoder.angle_half_range == paper.encoder.angle_half_range);
@@ -274,6 +275,7 @@ TEST_CASE("SurvivalConfig: writing then reading gives the same values", "[surviv
     c.vision.face_range = 0.7;
     c.vision.edge_range = 0.25;
     c.vision.face_visible_half_angle = degrees(80.0);
+    c.vision.tail_led_visible_half_angle = degrees(100.0);
     c.vision.angle_noise_sd = degrees(2.5);
     c.vision.distance_noise_sd = 0.03;
     c.encoder.angle_half_range = degrees(70.0);
