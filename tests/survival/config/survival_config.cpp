@@ -188,6 +188,14 @@ TEST_CASE("SurvivalConfig: the presets: paper.json is the defaults, first_model.
   expected["arena"]["contacts"] = "stop";
   expected["robot"]["wheel_base"] = 0.12;
   CHECK(write(first) == expected);
+
+  // The alternative the screen measured (docs/RESULTS.md, "A tail LED seen only from behind"): the defaults
+  // with the tail LED seen only from behind.
+  const SurvivalConfig behind = read(load("tail_led_behind.json"));
+  CHECK(behind.vision.tail_led_visible_half_angle == degrees(90.0));
+  json behind_expected = write(defaults);
+  behind_expected["vision"]["tail_led_visible_half_angle_deg"] = 90.0;
+  CHECK(write(behind) == behind_expected);
 }
 
 TEST_CASE("SurvivalConfig: small_arena() is Section 5's setting", "[survival_config]") {
