@@ -184,9 +184,8 @@ inline bool face_turned_towards(Vec2 face_world, Vec2 heading_dir, Vec2 viewpoin
 // the tail LED at `led_world` (always, for a half angle of 180°).
 inline bool tail_led_turned_towards(Vec2 led_world, Vec2 heading_dir, Vec2 viewpoint,
                                     const VisionCosines& k) noexcept {
-  if (k.tail_led_all_round) return true;
-  const Vec2 to_viewpoint = viewpoint - led_world;
-  return k.tail_led_visible.admits(-to_viewpoint.dot(heading_dir), to_viewpoint.norm_squared());
+  const Vec2 rear{-heading_dir.x, -heading_dir.y};
+  return k.tail_led_all_round || face_turned_towards(led_world, rear, viewpoint, k.tail_led_visible);
 }
 
 // Two independent standard normal variates from one accepted point of Marsaglia's polar method: a sighting
