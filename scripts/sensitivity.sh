@@ -5,8 +5,8 @@
 # Usage: scripts/sensitivity.sh [--base PRESET] [--runs N] [--generations G] [--seed S] [--stage singles|combos|all]
 #                               [--out DIR] [--only NAME[,NAME...]] [--curves POPULATION]
 #   --base      the model every variant changes: a preset of examples/survival/presets/ by name, or a JSON file
-#               (default: paper, the chosen defaults; first_model is the first model). Variants are JSON overrides
-#               merged over it.
+#               (default: paper, the chosen defaults; second_model the defaults before stage 5; first_model the
+#               first model). Variants are JSON overrides merged over it.
 #   --runs, --generations, --seed   per variant and scheme (default 8 x 150, seed 7)
 #   --stage     singles: each reading alone; combos: the combinations below; all (default): both
 #   --only      run just these variants (names as in the lists below)
@@ -77,6 +77,7 @@ singles=(
   'cooldown_ends_with_turn|{"task":{"cooldown_carries_over":false}}'
   'alpha_unit|{"genotype":{"alpha_bound":"unit_interval"}}'
   'capture_0.05|{"arena":{"capture_distance":0.05}}'
+  'capture_0.08|{"arena":{"capture_distance":0.08}}'
   'capture_0.11|{"arena":{"capture_distance":0.11}}'
   'capture_window_45|{"arena":{"capture_half_angle_deg":45}}'
   'relocate_away_0.3|{"arena":{"relocation_clearance":0.3}}'
@@ -85,6 +86,7 @@ singles=(
   'face_visible_60|{"vision":{"face_visible_half_angle_deg":60}}'
   'tail_led_behind|{"vision":{"tail_led_visible_half_angle_deg":90}}'
   'tail_led_135|{"vision":{"tail_led_visible_half_angle_deg":135}}'
+  'tail_led_all_round|{"vision":{"tail_led_visible_half_angle_deg":180}}'
   'mating_target_nearest|{"encoder":{"mating_target":"nearest"}}'
   'selector_beyond_range|{"encoder":{"selector_beyond_range_not_visible":true}}'
   'selector_distance_proportional|{"encoder":{"selector_distance":"proportional"}}'
@@ -102,6 +104,8 @@ combos=(
   # (blocked_turns, wheel_base_0.09, occlusion) added in the order of their single D, kept when D falls > 0.1.
   'slide+wheel_base_0.09|{"arena":{"contacts":"slide"},"robot":{"wheel_base":0.09}}'
   'slide+wheel_base_0.09+occlusion|{"arena":{"contacts":"slide"},"robot":{"wheel_base":0.09},"vision":{"occlusion":true}}'
+  # Stage 5 (the rule widened): from the tail LED seen only from behind, the one candidate over it added.
+  'tail_led_behind+capture_0.11|{"vision":{"tail_led_visible_half_angle_deg":90},"arena":{"capture_distance":0.11}}'
   # Earlier guesses (before the rule), kept for comparison.
   'slide+answers|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true}}'
   'slide+answers+step_active|{"arena":{"contacts":"slide"},"task":{"cooldown_answers":true},"learning":{"step_divisor":"active_features"}}'

@@ -39,7 +39,9 @@ inline constexpr int kMaxBatteries = 32;
 struct BatteryConfig {
   int count = 8;                   // packs in the arena (Section 3.2; Section 5's hardware arena: 6)
   double radius = 0.04;            // m, footprint of a pack, used to keep new packs off robots and apart
-  double capture_distance = 0.08;  // m, largest distance from the jaw point to a pack's centre for a capture
+  // m, largest distance from the jaw point to a pack's centre for a capture: the pack's radius plus 7 cm of half
+  // jaw width (docs/MODEL.md, "Capture rule"; chosen by the screen of docs/RESULTS.md; the second model: 0.08)
+  double capture_distance = 0.11;
   // rad: the pack's centre must also lie within this angle of the heading, seen from the robot's centre (the
   // jaw opens forward). pi: no angular condition (any pack within capture_distance of the jaw point).
   double capture_half_angle = std::numbers::pi;

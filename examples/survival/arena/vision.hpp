@@ -43,9 +43,10 @@ struct VisionConfig {
   // heading, seen from the face. 90° = anywhere in front of the face's plane.
   double face_visible_half_angle = degrees(90.0);
   // The tail LED sits on top of the rear: the observer's camera must lie within this angle of the observed
-  // robot's rear direction (its heading + 180°), seen from the LED. 180° (the default) = from every direction,
-  // the idealized simulator of §5; 90° = only from behind the robot, as if its front hid the LED.
-  double tail_led_visible_half_angle = degrees(180.0);
+  // robot's rear direction (its heading + 180°), seen from the LED. 90° (the default, chosen by the screen of
+  // docs/RESULTS.md) = only from behind the robot, as if its front hid the LED; 180° (the second model) = from
+  // every direction, the idealized simulator of §5.
+  double tail_led_visible_half_angle = degrees(90.0);
   double angle_noise_sd = degrees(1.0);  // rad: Gaussian noise on every reported angle (Section 3.2)
   double distance_noise_sd = 0.02;       // m: Gaussian noise on every reported distance (Section 3.2)
   RangeFalloff falloff = RangeFalloff::linear;

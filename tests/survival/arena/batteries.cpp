@@ -25,7 +25,7 @@ constexpr double kPi = std::numbers::pi;
 const RobotGeometry kGeometry{};  // body radius 0.11 m, jaw at (0.11, 0) in the robot frame
 const ArenaConfig kArena{};       // 2.5 m x 2.5 m
 // The hand-worked scenes below use a 0.05 m capture distance (a pack touching the jaw point); the default
-// (0.08 m, the jaw's width) is checked separately.
+// (0.11 m, pack radius + half the jaw's width) is checked separately.
 const BatteryConfig kTestConfig{.capture_distance = 0.05};
 
 double distance(Vec2 a, Vec2 b) { return (a - b).norm(); }
@@ -59,7 +59,7 @@ void park_all(BatteryField& field) {
 TEST_CASE("the defaults are the paper's eight packs") {
   const BatteryField field;
   CHECK(field.count() == 8);  // Section 3.2
-  CHECK(field.config().capture_distance == 0.08);  // docs/MODEL.md: a pack anywhere across the jaw's width
+  CHECK(field.config().capture_distance == 0.11);  // docs/MODEL.md: pack radius + 7 cm of half jaw width
   CHECK(field.positions().size() == 8);
 }
 
@@ -173,7 +173,7 @@ TEST_CASE("the capture distance is measured from the jaw: just inside captures, 
 
 TEST_CASE("capture_half_angle: the pack must also lie within the window around the heading, seen from the centre") {
   embevo::Rng rng(19);
-  BatteryConfig c;  // capture distance 0.08 m from the jaw at (1.11, 1)
+  BatteryConfig c;  // capture distance 0.11 m (the default) from the jaw at (1.11, 1)
   c.capture_half_angle = kPi / 6;  // 30 degrees
   BatteryField field(c);
   park_all(field);

@@ -28,6 +28,13 @@ VisionConfig noise_free() {
   return c;
 }
 
+// The tail LED seen from every direction (180°, the second model), for scenes that need a robot's face and tail
+// LED in view together: with the default 90° they never are.
+VisionConfig tail_all_round(VisionConfig c = VisionConfig{}) {
+  c.tail_led_visible_half_angle = degrees(180.0);
+  return c;
+}
+
 // The observer of most scenes: at (1, 1) facing +x, so its camera is at (1.08, 1).
 const Pose observer{{1.0, 1.0}, 0.0};
 
@@ -219,15 +226,21 @@ TEST_CASE("the reported angle and distance of a noise-free sighting are the true
   CHECK(t.distance == Approx(0.9));
 }
 
-TEST_CASE("tail LED: seen to 1.2 m from every direction when on, never when off") {
+TEST_CASE("tail LED: seen to 1.2 m when on, never when off") {
+  const VisionConfig all_round = tail_all_round(noise_free());
   for (const double heading : {0.0, 2.0, -2.5}) {  // the other robot facing away, sideways, towards
     CAPTURE(heading);
-    const Percept near = robot_seen(robot_with_tail_at(seen_at(observer, 0.0, 1.199), heading), true);
+    const Percept near = robot_seen(robot_with_tail_at(seen_at(observer, 0.0, 1.199), heading), true, all_round);
     CHECK(near.tail.visible);
     CHECK(near.tail.distance == Approx(1.199));
-    CHECK_FALSE(robot_seen(robot_with_tail_at(seen_at(observer, 0.0, 1.201), heading), true).tail.visible);
-    CHECK_FALSE(robot_seen(robot_with_tail_at(seen_at(observer, 0.0, 0.5), heading), false).tail.visible);
+    CHECK_FALSE(
+        robot_seen(robot_with_tail_at(seen_at(observer, 0.0, 1.201), heading), true, all_round).tail.visible);
+    CHECK_FALSE(robot_seen(robot_with_tail_at(seen_at(observer, 0.0, 0.5), heading), false, all_round).tail.visible);
   }
+  // With the default 90°: the robot facing away (heading 0, its rear towards the camera) shows it; facing the
+  // camera (heading -2.5 rad: 37° off straight on) it does not.
+  CHECK(robot_seen(robot_with_tail_at(seen_at(observer, 0.0, 1.199), 0.0), true).tail.visible);
+  CHECK_FALSE(robot_seen(robot_with_tail_at(seen_at(observer, 0.0, 1.199), -2.5), true).tail.visible);
   // The same falloff as batteries: at -60° the range is 0.7 m.
   CHECK(robot_seen(robot_with_tail_at(seen_at(observer, -60.0, 0.69), 0.0), true).tail.visible);
   CHECK_FALSE(robot_seen(robot_with_tail_at(seen_at(observer, -60.0, 0.71), 0.0), true).tail.visible);
@@ -277,27 +290,29 @@ TEST_CASE("face: seen only from in front of the other robot") {
   CHECK(away.tail.visible);
 }
 
-TEST_CASE("tail LED: seen from every direction by default, only from behind with a narrower half angle") {
+TEST_CASE("tail LED: seen only from behind by default, from every direction with 180 degrees") {
   const Vec2 camera = observer.to_world(geometry.camera);
   const Vec2 tail = seen_at(observer, -10.0, 0.9);
+  CHECK(VisionConfig{}.tail_led_visible_half_angle == degrees(90.0));  // docs/RESULTS.md, the screen's pick
   for (const double side : {1.0, -1.0}) {
     CAPTURE(side);
-    // Default 180°: from behind, from the side and from straight ahead (beyond the face's 0.8 m range).
+    // Default 90°: only from behind the robot (the half-plane behind its rear).
+    CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * 0.0), true).tail.visible);
+    CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * 89.0), true).tail.visible);
+    CHECK_FALSE(robot_seen(robot_with_rear_towards(tail, camera, side * 91.0), true).tail.visible);
+    CHECK_FALSE(robot_seen(robot_with_rear_towards(tail, camera, side * 179.0), true).tail.visible);
+    CHECK(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * 89.0), geometry, camera,
+                                VisionConfig{}));
+    CHECK_FALSE(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * 91.0), geometry, camera,
+                                      VisionConfig{}));
+    // 180° (the second model): from behind, from the side and from straight ahead (beyond the face's 0.8 m).
+    VisionConfig all_round = noise_free();
+    all_round.tail_led_visible_half_angle = degrees(180.0);
     for (const double off : {0.0, 89.0, 91.0, 179.0}) {
       CAPTURE(off);
-      CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * off), true).tail.visible);
-      CHECK(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * off), geometry, camera,
-                                  VisionConfig{}));
+      CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * off), true, all_round).tail.visible);
+      CHECK(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * off), geometry, camera, all_round));
     }
-    // 90°: only from behind the robot (the half-plane behind its rear).
-    VisionConfig behind = noise_free();
-    behind.tail_led_visible_half_angle = degrees(90.0);
-    CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * 0.0), true, behind).tail.visible);
-    CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * 89.0), true, behind).tail.visible);
-    CHECK_FALSE(robot_seen(robot_with_rear_towards(tail, camera, side * 91.0), true, behind).tail.visible);
-    CHECK_FALSE(robot_seen(robot_with_rear_towards(tail, camera, side * 179.0), true, behind).tail.visible);
-    CHECK(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * 89.0), geometry, camera, behind));
-    CHECK_FALSE(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * 91.0), geometry, camera, behind));
     // 135°: all but a 90° cone ahead of the robot.
     VisionConfig wide = noise_free();
     wide.tail_led_visible_half_angle = degrees(135.0);
@@ -305,13 +320,13 @@ TEST_CASE("tail LED: seen from every direction by default, only from behind with
     CHECK_FALSE(robot_seen(robot_with_rear_towards(tail, camera, side * 136.0), true, wide).tail.visible);
   }
   // The rule hides only the LED: a robot facing the camera at 0.5 m shows its face with the LED hidden.
-  VisionConfig behind = noise_free();
-  behind.tail_led_visible_half_angle = degrees(90.0);
   const Vec2 face = seen_at(observer, 10.0, 0.5);
-  const Percept facing = robot_seen(robot_with_face_at(face, camera, 0.0), true, behind);
+  const Percept facing = robot_seen(robot_with_face_at(face, camera, 0.0), true);
   CHECK(facing.face.visible);
   CHECK_FALSE(facing.tail.visible);
-  CHECK(robot_seen(robot_with_face_at(face, camera, 0.0), true).tail.visible);
+  VisionConfig all_round = noise_free();
+  all_round.tail_led_visible_half_angle = degrees(180.0);
+  CHECK(robot_seen(robot_with_face_at(face, camera, 0.0), true, all_round).tail.visible);
 }
 
 TEST_CASE("a robot never sees its own face or tail LED") {
@@ -383,7 +398,7 @@ TEST_CASE("no occlusion: a battery behind another robot is still seen") {
 }
 
 TEST_CASE("occlusion: a robot body between the camera and a target hides it; its own body does not") {
-  VisionConfig c = noise_free();
+  VisionConfig c = tail_all_round(noise_free());  // a face and a tail LED in view together
   c.occlusion = true;
   const std::array<std::uint8_t, 3> leds{1, 1, 1};
   SECTION("a battery behind a robot, and one under a robot, are hidden; one beside it is seen") {
@@ -445,7 +460,7 @@ TEST_CASE("rotated observers: the frame follows the heading") {
 }
 
 TEST_CASE("noise: zero mean, sd 1° on angles and 2 cm on distances, independent (fixed seed)") {
-  const VisionConfig c;  // the paper's noise
+  const VisionConfig c = tail_all_round();  // the paper's noise; the face and the tail LED in view together
   const Vec2 camera = observer.to_world(geometry.camera);
   const std::array<Pose, 2> robots{observer, robot_with_face_at(seen_at(observer, -15.0, 0.6), camera, 0.0)};
   const std::array<std::uint8_t, 2> leds{1, 1};  // robot 1's tail LED at 0.81 m, -15° seen from the face side
@@ -494,7 +509,7 @@ TEST_CASE("noise: zero mean, sd 1° on angles and 2 cm on distances, independent
 }
 
 TEST_CASE("noise: one polar pair per visible sighting, in the order battery, tail, face") {
-  VisionConfig c;
+  VisionConfig c = tail_all_round();  // the face and the tail LED in view together
   c.angle_noise_sd = degrees(2.0);
   c.distance_noise_sd = 0.05;
   const Vec2 camera = observer.to_world(geometry.camera);
@@ -562,7 +577,7 @@ TEST_CASE("Vision: validated configuration; its perceive equals the free functio
   const Vision vision(c);
   const Vec2 camera = observer.to_world(geometry.camera);
   const std::array<Pose, 3> robots{observer, robot_with_face_at(seen_at(observer, 40.0, 0.5), camera, 10.0),
-                                   robot_with_tail_at(seen_at(observer, -50.0, 0.6), 1.0)};
+                                   robot_with_rear_towards(seen_at(observer, -50.0, 0.6), camera, 10.0)};
   const std::array<std::uint8_t, 3> leds{1, 1, 1};
   const std::array<Vec2, 3> batteries{seen_at(observer, 3.0, 1.1), seen_at(observer, -70.0, 0.3), Vec2{2.4, 0.1}};
   std::array<BodyPoints, 3> bodies{};

@@ -96,15 +96,15 @@ TEST_CASE("bounds: the oracle forager looks one step ahead: a pack beside it is 
 
 TEST_CASE("bounds: the oracle forager drives straight to a pack ahead and captures it in the predicted step") {
   // Robot 0 at (1, 1) facing +x: its jaw is at (1.11, 1). A pack at (1.45, 1) is 0.34 m from the jaw; each
-  // (250, 250) step closes 0.06 m, and the capture needs the jaw within 0.08 m: after k steps the distance is
-  // 0.34 - 0.06 k <= 0.08 for k >= 4.33, so the capture comes in step 5.
+  // (250, 250) step closes 0.06 m, and the capture needs the jaw within 0.11 m: after k steps the distance is
+  // 0.34 - 0.06 k <= 0.11 for k >= 3.83, so the capture comes in step 4.
   Arena arena(arena_setup(exact(1)), 3);
   arena.mutable_poses()[0] = {{1.0, 1.0}, 0.0};
   park(arena, 1);
   arena.mutable_batteries().set_position(0, {1.45, 1.0});
   arena.refresh_senses();
   OracleForager oracle;
-  CHECK(steps_to_capture(arena, oracle, 50) == 5);
+  CHECK(steps_to_capture(arena, oracle, 50) == 4);
 }
 
 TEST_CASE("bounds: the oracle forager heads for the pack no other robot is nearer to") {

@@ -99,7 +99,7 @@ TEST_CASE("load_config_file: the rules between keys name the file too", "[config
 }
 
 TEST_CASE("merge_config_text: the presets stay valid", "[config_file]") {
-  for (const char* preset : {"first_model.json", "paper.json", "tail_led_behind.json"}) {
+  for (const char* preset : {"first_model.json", "second_model.json", "paper.json", "tail_led_behind.json"}) {
     const std::string path = std::string(EMBEVO_TESTS_DIR) + "/../examples/survival/presets/" + preset;
     INFO(path);
     CHECK_NOTHROW(load_config_file(path));

@@ -164,36 +164,46 @@ TEST_CASE("SurvivalConfig: every default is the paper's value (Sections 3.1-3.6)
   }
 }
 
-TEST_CASE("SurvivalConfig: the presets: paper.json is the defaults, first_model.json the first model's readings",
-          "[survival_config]") {
+TEST_CASE("SurvivalConfig: the presets: paper.json is the defaults, second_model.json and first_model.json the "
+          "earlier defaults", "[survival_config]") {
   const auto presets = std::filesystem::path(EMBEVO_TESTS_DIR).parent_path() / "examples" / "survival" / "presets";
   const auto load = [&](const char* name) {
     std::ifstream in(presets / name);
     REQUIRE(in.good());
     return json::parse(in);
   };
-  // The screen's pick (docs/RESULTS.md, "Screening"): sliding contacts and a 0.09 m wheel base; every other
-  // open reading keeps the first model's value.
+  // The screen's pick (docs/RESULTS.md, "Screening" and its stage 5): sliding contacts, a 0.09 m wheel base, the
+  // tail LED seen only from behind and a 0.11 m capture distance; every other open reading keeps the first
+  // model's value.
   const SurvivalConfig defaults;
   CHECK(defaults.arena.contacts == ContactModel::slide);
   CHECK(defaults.robot.wheel_base == 0.09);
+  CHECK(defaults.vision.tail_led_visible_half_angle == degrees(90.0));
+  CHECK(defaults.batteries.capture_distance == 0.11);
   CHECK_FALSE(defaults.task.cooldown_answers);
   CHECK(defaults.learning.step_divisor == embevo::StepDivisor::tilings);
   CHECK(write(read(load("paper.json"))) == write(defaults));
 
+  // The second model (the defaults before stage 5) differs from the defaults in two keys only.
+  const SurvivalConfig second = read(load("second_model.json"));
+  json second_expected = write(defaults);
+  second_expected["vision"]["tail_led_visible_half_angle_deg"] = 180.0;
+  second_expected["arena"]["capture_distance"] = 0.08;
+  CHECK(write(second) == second_expected);
+
+  // The first model differs from the second in the contacts and the wheel base.
   const SurvivalConfig first = read(load("first_model.json"));
   CHECK(first.arena.contacts == ContactModel::stop);
   CHECK(first.robot.wheel_base == 0.12);
-  json expected = write(defaults);  // the first model differs from the defaults in these two keys only
-  expected["arena"]["contacts"] = "stop";
-  expected["robot"]["wheel_base"] = 0.12;
-  CHECK(write(first) == expected);
+  json first_expected = second_expected;
+  first_expected["arena"]["contacts"] = "stop";
+  first_expected["robot"]["wheel_base"] = 0.12;
+  CHECK(write(first) == first_expected);
 
-  // The alternative the screen measured (docs/RESULTS.md, "A tail LED seen only from behind"): the defaults
-  // with the tail LED seen only from behind.
+  // Stage 4's single reading (docs/RESULTS.md, "A tail LED seen only from behind"): the second model with the
+  // tail LED seen only from behind.
   const SurvivalConfig behind = read(load("tail_led_behind.json"));
-  CHECK(behind.vision.tail_led_visible_half_angle == degrees(90.0));
-  json behind_expected = write(defaults);
+  json behind_expected = second_expected;
   behind_expected["vision"]["tail_led_visible_half_angle_deg"] = 90.0;
   CHECK(write(behind) == behind_expected);
 }

@@ -201,7 +201,7 @@ TEST_CASE("SurvivalWorld: a foraging agent whose jaw is on a battery captures it
 TEST_CASE("SurvivalWorld: captures are judged after the move", "[survival_world]") {
   // Every foraging action is (250, 250) mm/s: 0.25 m/s x 0.24 s = 0.06 m straight ahead. A pack d + 0.03 m
   // ahead of the jaw (d the capture distance) is out of reach before the move and |d + 0.03 - 0.06| =
-  // |d - 0.03| <= d away after it (d >= 0.015 m; the default is 0.08 m).
+  // |d - 0.03| <= d away after it (d >= 0.015 m; the default is 0.11 m).
   SurvivalConfig c = still_config(1);
   for (auto& a : c.task.foraging_actions) a = {250.0, 250.0};
   const double reach = c.batteries.capture_distance;
@@ -299,14 +299,15 @@ TEST_CASE("SurvivalWorld: selector input and module states on a hand-placed scen
   SECTION("a battery at -30 deg, 0.6 m and a robot facing us with its face at 20 deg, 0.5 m") {
     world.mutable_batteries().set_position(0, ray(-30.0, 0.6));
     // Robot 1 heads 200 deg, straight at the camera: its face (0.11 m ahead of its centre) at 20 deg, 0.5 m;
-    // its tail LED (0.10 m behind the centre) on the same ray at 0.5 + 0.21 = 0.71 m.
+    // its tail LED (0.10 m behind the centre) on the same ray at 0.5 + 0.21 = 0.71 m, hidden by its front (seen
+    // only from behind, the default 90 deg), so x4 = -1 (Section 3.4 "If no tail LED was visible").
     world.mutable_poses()[1] = {ray(20.0, 0.5 + 0.11), 200.0 * pi / 180.0};
     world.refresh_senses();
     const auto x = world.selector_input(0, 250.0, 500.0);
     CHECK(x(0) == 1.0);
     CHECK(x(1) == 0.5);                                      // 250 / 500
     CHECK(x(2) == Approx(1.0 - 0.6 / 1.2).margin(1e-12));    // 0.5
-    CHECK(x(3) == Approx(1.0 - 0.71 / 1.2).margin(1e-12));   // 0.408333
+    CHECK(x(3) == -1.0);
     CHECK(x(4) == Approx(1.0 - 0.5 / 0.8).margin(1e-12));    // 0.375
     const auto f = world.foraging_state_of(0);
     CHECK(f.special == -1);
@@ -473,6 +474,9 @@ TEST_CASE("SurvivalWorld: a mating needs both robots in each other's range befor
   // infrared cone: some steps are in range before and after, some only before or only after (Section 3.2).
   SurvivalConfig c = still_config(2);
   c.robot.wheel_base = 0.12;  // the first model's, for the turn above
+  // The first models' tail LED seen all round, for which the scene was built: robot 0's learning (and so when it
+  // initiates) depends on what it sees of robot 1.
+  c.vision.tail_led_visible_half_angle = std::numbers::pi;
   for (auto& a : c.task.foraging_actions) a = {167.0, -167.0};
   const auto layout = survival::paper_genotype_layout(c.genotype);
   Driver d(c, 33, {always_mating(layout), always_foraging(layout)});
