@@ -306,8 +306,7 @@ TEST_CASE("tail LED: seen only from behind by default, from every direction with
     CHECK_FALSE(tail_led_visible_from(robot_with_rear_towards(tail, camera, side * 91.0), geometry, camera,
                                       VisionConfig{}));
     // 180° (the second model): from behind, from the side and from straight ahead (beyond the face's 0.8 m).
-    VisionConfig all_round = noise_free();
-    all_round.tail_led_visible_half_angle = degrees(180.0);
+    const VisionConfig all_round = tail_all_round(noise_free());
     for (const double off : {0.0, 89.0, 91.0, 179.0}) {
       CAPTURE(off);
       CHECK(robot_seen(robot_with_rear_towards(tail, camera, side * off), true, all_round).tail.visible);
@@ -324,9 +323,7 @@ TEST_CASE("tail LED: seen only from behind by default, from every direction with
   const Percept facing = robot_seen(robot_with_face_at(face, camera, 0.0), true);
   CHECK(facing.face.visible);
   CHECK_FALSE(facing.tail.visible);
-  VisionConfig all_round = noise_free();
-  all_round.tail_led_visible_half_angle = degrees(180.0);
-  CHECK(robot_seen(robot_with_face_at(face, camera, 0.0), true, all_round).tail.visible);
+  CHECK(robot_seen(robot_with_face_at(face, camera, 0.0), true, tail_all_round(noise_free())).tail.visible);
 }
 
 TEST_CASE("a robot never sees its own face or tail LED") {
