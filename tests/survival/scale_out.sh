@@ -86,12 +86,21 @@ case "$mode" in
       wait "$pid" 2>/dev/null || true
       finished=$(ls "$job/runs" 2>/dev/null | grep -c '\.json$' || true)
       checkpoints=$(ls "$job/checkpoints" 2>/dev/null | grep -c '\.ckpt$' || true)
-      if (( checkpoints > 0 )) && [[ -z ${tampered:-} ]]; then
+      # A checkpoint of an unfinished run: a kill between a run's last file and its checkpoint's removal leaves
+      # one of a finished run too, which --resume removes unread.
+      unfinished=""
+      if (( checkpoints > 0 )); then
+        for ckpt in "$job"/checkpoints/*.ckpt; do
+          stem=$(basename "$ckpt" .ckpt)
+          if [[ ! -f $job/runs/$stem.json ]]; then unfinished=$stem; break; fi
+        done
+      fi
+      if [[ -n $unfinished && -z ${tampered:-} ]]; then
         # A damaged checkpoint (one byte of its state changed) is refused with one line, and nothing runs.
         tampered="$dir/tampered"
         rm -rf "$tampered"
         cp -r "$job" "$tampered"
-        file=$(ls "$tampered"/checkpoints/*.ckpt | head -1)
+        file="$tampered/checkpoints/$unfinished.ckpt"
         size=$(stat -c %s "$file")
         printf 'X' | dd of="$file" bs=1 seek=$((size / 2)) conv=notrunc status=none
         refused "a checkpoint whose checksum matches its bytes" "" "$survival" --resume "$tampered"
