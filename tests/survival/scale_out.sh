@@ -71,6 +71,18 @@ case "$mode" in
     start=$(date +%s%N)
     reference "$survival" "$dir"
     duration_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+    # A kill between a finished run's last file and its checkpoint's removal: --resume removes that checkpoint
+    # unread (here not even a checkpoint's bytes), and the job ends as the one job.
+    stale="$dir/stale"
+    rm -rf "$stale"
+    cp -r "$dir/one" "$stale"
+    rm -f "$stale/summary.json" "$stale/generations.csv"
+    mkdir -p "$stale/checkpoints"
+    echo "not a checkpoint" >"$stale/checkpoints/embodied_run000.ckpt"
+    "$survival" --resume "$stale" --quiet 2>"$dir/stderr" ||
+      { echo "scale_out.sh: --resume read a finished run's checkpoint:" >&2; cat "$dir/stderr" >&2; exit 1; }
+    same_job "$dir/one" "$stale"
+    echo "a finished run's checkpoint: removed unread"
     RANDOM=$seed
     for ((i = 1; i <= kills; i++)); do
       job="$dir/killed$i"
