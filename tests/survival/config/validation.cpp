@@ -234,7 +234,7 @@ TEST_CASE("validate: what passes builds and runs (no library check left to fail)
   c.evolution.time_sharing_steps = 20;
   c.arena.width = c.arena.height = 1.0;
   c.robots = 3;
-  // With the first models' capture distance of 0.08 m (|jaw| + 0.08 = 0.19 m):
+  // With the earlier models' capture distance of 0.08 m (|jaw| + 0.08 = 0.19 m):
   // 3 pi 0.19^2 + 3 pi 0.08^2 = 0.4005 m^2 of 0.92^2 / 2 = 0.4232: room for 4 packs (5 would be 0.4408).
   c.batteries.capture_distance = 0.08;
   c.batteries.count = 4;
