@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Times another commit's survival program against this work tree's, side by side: the measurement behind
+# docs/PERFORMANCE.md's comparisons with ea971ea (issue 14). Both are built here with the same compiler and flags
+# (Release, tests off), run pinned to one vCPU in alternating rounds, and timed by their user CPU time; the
+# agent-steps come from each run's summary.json, so two models with different agent-steps compare fairly.
+#
+# Usage: scripts/side_by_side.sh [--rounds N] [--cpu C] [--this-config FILE] REV [survival options...]
+#   REV                the commit to compare with (e.g. ea971ea)
+#   --rounds N         alternating rounds (default 3): odd rounds run REV first, even rounds this tree first
+#   --cpu C            the vCPU both run on (default 1, or 0 on a one-CPU machine)
+#   --this-config F    `--config F` for this tree's program only: run REV's model when REV's defaults are an
+#                      earlier one (examples/survival/presets/first_model.json for ea971ea)
+#   survival options   default `--runs 2 --generations 60 --seed 1`; `--threads 1 --save-every 0 --quiet` and a
+#                      fresh `--out` are always added
+# Prints a line per run (user seconds, agent-steps, M agent-steps/s), the ratio of the mean rates (this tree over
+# REV) and whether the two wrote the same generations.csv, as they do when they run the same model. Sources and
+# builds of REV are kept in build-side/ for the next call.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+fail() { echo "side_by_side.sh: $*" >&2; exit 2; }
+
+rounds=3
+cpu=$([[ $(nproc 2>/dev/null || echo 1) -gt 1 ]] && echo 1 || echo 0)
+this_config=""
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --rounds) [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || fail "--rounds: expected a positive integer, got '${2:-}'"
+              rounds=$2; shift 2 ;;
+    --cpu) [[ ${2:-} =~ ^[0-9]+$ ]] || fail "--cpu: expected a CPU number, got '${2:-}'"; cpu=$2; shift 2 ;;
+    --this-config) [[ -f ${2:-} ]] || fail "--this-config: no such file '${2:-}'"
+                   this_config=$(cd "$(dirname "$2")" && pwd)/$(basename "$2"); shift 2 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) fail "unknown option '$1' before REV (see --help)" ;;
+    *) break ;;
+  esac
+done
+[[ $# -gt 0 ]] || fail "expected REV, the commit to compare with (see --help)"
+rev=$1
+shift
+[[ $# -gt 0 ]] || set -- --runs 2 --generations 60 --seed 1
+sha=$(git -C "$root" rev-parse --verify --quiet "$rev^{commit}") || fail "REV: '$rev' is not a commit of this repository"
+taskset -c "$cpu" true 2>/dev/null || fail "--cpu: this machine has no CPU $cpu"
+command -v cmake >/dev/null || fail "cmake is missing (scripts/install-deps.sh installs it)"
+
+side="$root/build-side"
+short=${sha:0:12}
+src="$side/src-$short"
+if [[ ! -d $src ]]; then  # REV's sources, unpacked whole or not at all
+  rm -rf "$src.partial"
+  mkdir -p "$src.partial"
+  git -C "$root" archive "$sha" | tar -x -C "$src.partial"
+  mv "$src.partial" "$src"
+fi
+jobs=$(nproc 2>/dev/null || echo 2)
+build() {  # build SOURCE BUILD_DIR: the survival program, Release
+  cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DEMBEVO_BUILD_TESTS=OFF >/dev/null
+  cmake --build "$2" --target survival -j "$jobs" >/dev/null
+}
+echo "building $short and this work tree (Release, target survival)"
+build "$src" "$side/build-$short"
+build "$root" "$side/build-this"
+base_bin="$side/build-$short/examples/survival"
+this_bin="$side/build-this/examples/survival"
+[[ -x $base_bin && -x $this_bin ]] || fail "a build did not produce examples/survival"
+
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+declare -A rate_sum=([base]=0 [this]=0)
+run_one() {  # run_one LABEL ROUND: one timed run; its generations.csv kept as $scratch/LABEL.csv
+  local label=$1 round=$2 bin extra=()
+  shift 2
+  if [[ $label == base ]]; then bin=$base_bin; else bin=$this_bin; [[ -z $this_config ]] || extra=(--config "$this_config"); fi
+  local out="$scratch/$label-$round"
+  local seconds
+  seconds=$( { TIMEFORMAT=%U; time taskset -c "$cpu" "$bin" "${extra[@]}" "$@" --threads 1 --save-every 0 --quiet \
+              --out "$out" >/dev/null 2>"$scratch/err"; } 2>&1 ) ||
+    fail "the $label program failed: $(tail -n 1 "$scratch/err")"
+  local steps
+  steps=$(grep -m 1 -E '^  "agent_steps": ' "$out/summary.json" | tr -dc '0-9')
+  [[ -n $steps ]] || fail "$out/summary.json holds no agent_steps"
+  local rate
+  rate=$(awk -v n="$steps" -v t="$seconds" 'BEGIN { printf "%.3f", (t > 0 ? n / t / 1e6 : 0) }')
+  rate_sum[$label]=$(awk -v a="${rate_sum[$label]}" -v b="$rate" 'BEGIN { print a + b }')
+  printf 'round %d  %-4s %-12s %8s s user  %12s agent-steps  %s M agent-steps/s\n' "$round" "$label" \
+    "$([[ $label == base ]] && echo "$short" || echo "work tree")" "$seconds" "$steps" "$rate"
+  cp "$out/generations.csv" "$scratch/$label.csv"
+  rm -rf "$out"
+}
+args=("$@")
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg); pinned to CPU $cpu; survival ${args[*]}"
+for ((round = 1; round <= rounds; ++round)); do
+  if ((round % 2 == 1)); then order=(base this); else order=(this base); fi
+  for label in "${order[@]}"; do run_one "$label" "$round" "${args[@]}"; done
+done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+awk -v b="${rate_sum[base]}" -v t="${rate_sum[this]}" -v n="$rounds" 'BEGIN {
+  printf "mean: %s %.3f, work tree %.3f M agent-steps/s; work tree / base = %.3f\n", "'"$short"'", b / n, t / n,
+         (b > 0 ? t / b : 0) }'
+if cmp -s "$scratch/base.csv" "$scratch/this.csv"; then
+  echo "generations.csv: identical (the same model)"
+else
+  echo "generations.csv: different (another model, or changed numbers)"
+fi
