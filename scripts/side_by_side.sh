@@ -4,12 +4,14 @@
 # (Release, tests off), run pinned to one vCPU in alternating rounds, and timed by their user CPU time; the
 # agent-steps come from each run's summary.json, so two models with different agent-steps compare fairly.
 #
-# Usage: scripts/side_by_side.sh [--rounds N] [--cpu C] [--this-config FILE] REV [survival options...]
+# Usage: scripts/side_by_side.sh [--rounds N] [--cpu C] [--this-config FILE] [--cmake ARGS] REV [survival options...]
 #   REV                the commit to compare with (e.g. ea971ea)
 #   --rounds N         alternating rounds (default 3): odd rounds run REV first, even rounds this tree first
 #   --cpu C            the vCPU both run on (default 1, or 0 on a one-CPU machine)
 #   --this-config F    `--config F` for this tree's program only: run REV's model when REV's defaults are an
 #                      earlier one (examples/survival/presets/first_model.json for ea971ea)
+#   --cmake ARGS       more CMake arguments for both builds, e.g. --cmake -DEMBEVO_PORTABLE_MATH=ON (the portable
+#                      build; its build directories are kept apart from the default ones)
 #   survival options   default `--runs 2 --generations 60 --seed 1`; `--threads 1 --save-every 0 --quiet` and a
 #                      fresh `--out` are always added
 # Prints a line per run (user seconds, agent-steps, M agent-steps/s), the ratio of the mean rates (this tree over
@@ -22,6 +24,7 @@ fail() { echo "side_by_side.sh: $*" >&2; exit 2; }
 rounds=3
 cpu=$([[ $(nproc 2>/dev/null || echo 1) -gt 1 ]] && echo 1 || echo 0)
 this_config=""
+cmake_args=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --rounds) [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || fail "--rounds: expected a positive integer, got '${2:-}'"
@@ -29,6 +32,8 @@ while [[ $# -gt 0 ]]; do
     --cpu) [[ ${2:-} =~ ^[0-9]+$ ]] || fail "--cpu: expected a CPU number, got '${2:-}'"; cpu=$2; shift 2 ;;
     --this-config) [[ -f ${2:-} ]] || fail "--this-config: no such file '${2:-}'"
                    this_config=$(cd "$(dirname "$2")" && pwd)/$(basename "$2"); shift 2 ;;
+    --cmake) [[ -n ${2:-} ]] || fail "--cmake: expected CMake arguments"
+             read -r -a more <<<"$2"; cmake_args+=("${more[@]}"); shift 2 ;;
     -h|--help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) fail "unknown option '$1' before REV (see --help)" ;;
     *) break ;;
@@ -53,14 +58,17 @@ if [[ ! -d $src ]]; then  # REV's sources, unpacked whole or not at all
 fi
 jobs=$(nproc 2>/dev/null || echo 2)
 build() {  # build SOURCE BUILD_DIR: the survival program, Release
-  cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DEMBEVO_BUILD_TESTS=OFF >/dev/null
+  cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release -DEMBEVO_BUILD_TESTS=OFF "${cmake_args[@]}" >/dev/null
   cmake --build "$2" --target survival -j "$jobs" >/dev/null
 }
-echo "building $short and this work tree (Release, target survival)"
-build "$src" "$side/build-$short"
-build "$root" "$side/build-this"
-base_bin="$side/build-$short/examples/survival"
-this_bin="$side/build-this/examples/survival"
+# One pair of build directories per set of CMake arguments, so that a cached option never carries over.
+flavour=""
+((${#cmake_args[@]} == 0)) || flavour=-$(printf '%s\n' "${cmake_args[@]}" | cksum | cut -d' ' -f1)
+echo "building $short and this work tree (Release${cmake_args[*]:+, ${cmake_args[*]}}, target survival)"
+build "$src" "$side/build-$short$flavour"
+build "$root" "$side/build-this$flavour"
+base_bin="$side/build-$short$flavour/examples/survival"
+this_bin="$side/build-this$flavour/examples/survival"
 [[ -x $base_bin && -x $this_bin ]] || fail "a build did not produce examples/survival"
 
 scratch=$(mktemp -d)
