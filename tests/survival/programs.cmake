@@ -224,6 +224,17 @@ function(embevo_add_survival_program_tests)
   # the test in minutes, not hold CI until its limit. Each takes seconds; under the sanitizers up to a minute (58 s).
   set_tests_properties(survival_scale_out_shards_merge_to_one_job survival_scale_out_killed_and_resumed
     survival_scale_out_refusals survival_scale_out_sweep PROPERTIES LABELS scale_out TIMEOUT 300)
+  # scripts/side_by_side.sh refuses bad arguments in one line naming them, before it builds anything.
+  set(side_by_side "${PROJECT_SOURCE_DIR}/scripts/side_by_side.sh")
+  add_test(NAME side_by_side_rejects_bad_rounds
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=${EMBEVO_BASH}" "-DARGS=${side_by_side}|--rounds|x|HEAD"
+      "-DEXPECT_IN_STDERR=--rounds|positive integer" -P ${script})
+  add_test(NAME side_by_side_rejects_unknown_commit
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=${EMBEVO_BASH}" "-DARGS=${side_by_side}|no-such-commit-0"
+      "-DEXPECT_IN_STDERR=REV|no-such-commit-0" -P ${script})
+  add_test(NAME side_by_side_rejects_unknown_option
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=${EMBEVO_BASH}" "-DARGS=${side_by_side}|--frobnicate|HEAD"
+      "-DEXPECT_IN_STDERR=--frobnicate" -P ${script})
   # survival_mpi on 3 ranks (2 cores here: --oversubscribe; CI runs as root: --allow-run-as-root, which mpirun
   # accepts from any user) = survival; its shards merged = survival; a resume on 3 ranks = survival.
   if(TARGET survival_mpi AND MPIEXEC_EXECUTABLE)
