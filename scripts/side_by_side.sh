@@ -43,7 +43,8 @@ done
 rev=$1
 shift
 [[ $# -gt 0 ]] || set -- --runs 2 --generations 60 --seed 1
-sha=$(git -C "$root" rev-parse --verify --quiet "$rev^{commit}") || fail "REV: '$rev' is not a commit of this repository"
+sha=$(git -C "$root" rev-parse --verify --quiet "$rev^{commit}") ||
+  fail "REV: '$rev' is not a commit of this repository"
 taskset -c "$cpu" true 2>/dev/null || fail "--cpu: this machine has no CPU $cpu"
 command -v cmake >/dev/null || fail "cmake is missing (scripts/install-deps.sh installs it)"
 
@@ -77,7 +78,12 @@ declare -A rate_sum=([base]=0 [this]=0)
 run_one() {  # run_one LABEL ROUND: one timed run; its generations.csv kept as $scratch/LABEL.csv
   local label=$1 round=$2 bin extra=()
   shift 2
-  if [[ $label == base ]]; then bin=$base_bin; else bin=$this_bin; [[ -z $this_config ]] || extra=(--config "$this_config"); fi
+  if [[ $label == base ]]; then
+    bin=$base_bin
+  else
+    bin=$this_bin
+    [[ -z $this_config ]] || extra=(--config "$this_config")
+  fi
   local out="$scratch/$label-$round"
   local seconds
   seconds=$( { TIMEFORMAT=%U; time taskset -c "$cpu" "$bin" "${extra[@]}" "$@" --threads 1 --save-every 0 --quiet \
