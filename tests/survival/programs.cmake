@@ -235,6 +235,27 @@ function(embevo_add_survival_program_tests)
   add_test(NAME side_by_side_rejects_unknown_option
     COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=${EMBEVO_BASH}" "-DARGS=${side_by_side}|--frobnicate|HEAD"
       "-DEXPECT_IN_STDERR=--frobnicate" -P ${script})
+  add_test(NAME side_by_side_rejects_missing_program
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=${EMBEVO_BASH}"
+      "-DARGS=${side_by_side}|--programs|$<TARGET_FILE:survival>|${dir}/no-such-program"
+      "-DEXPECT_IN_STDERR=--programs|no-such-program" -P ${script})
+  add_test(NAME side_by_side_rejects_programs_with_cmake
+    COMMAND ${CMAKE_COMMAND} -DMODE=error "-DPROGRAM=${EMBEVO_BASH}"
+      "-DARGS=${side_by_side}|--cmake|-DX=1|--programs|$<TARGET_FILE:survival>|$<TARGET_FILE:survival>"
+      "-DEXPECT_IN_STDERR=--cmake|builds nothing" -P ${script})
+  # --programs times two built programs: the same program on the same model writes the same generations.csv,
+  # and on another model (--this-config) another one; each round's ratio and their median are reported.
+  set(side_tiny --rounds 2 --programs $<TARGET_FILE:survival> $<TARGET_FILE:survival> --runs 1 --generations 2
+    --agents 3)
+  add_test(NAME side_by_side_programs_same_model COMMAND ${EMBEVO_BASH} ${side_by_side} ${side_tiny})
+  add_test(NAME side_by_side_programs_other_model
+    COMMAND ${EMBEVO_BASH} ${side_by_side} --this-config
+      ${PROJECT_SOURCE_DIR}/examples/survival/presets/first_model.json ${side_tiny})
+  set(side_rounds "round 2  this / base = [0-9.]+\n.*rounds: this / base median [0-9.]+, range [0-9.]+-[0-9.]+ over 2")
+  set_tests_properties(side_by_side_programs_same_model PROPERTIES
+    PASS_REGULAR_EXPRESSION "${side_rounds} rounds\ngenerations.csv: identical")
+  set_tests_properties(side_by_side_programs_other_model PROPERTIES
+    PASS_REGULAR_EXPRESSION "${side_rounds} rounds\ngenerations.csv: different")
   # survival_mpi on 3 ranks (2 cores here: --oversubscribe; CI runs as root: --allow-run-as-root, which mpirun
   # accepts from any user) = survival; its shards merged = survival; a resume on 3 ranks = survival.
   if(TARGET survival_mpi AND MPIEXEC_EXECUTABLE)
