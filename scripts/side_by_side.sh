@@ -52,19 +52,13 @@ while [[ $# -gt 0 ]]; do
     *) break ;;
   esac
 done
+taskset -c "$cpu" true 2>/dev/null || fail "--cpu: this machine has no CPU $cpu"
 if ((${#programs[@]} == 0)); then
   [[ $# -gt 0 ]] || fail "expected REV, the commit to compare with, or --programs BASE THIS (see --help)"
   rev=$1
   shift
   sha=$(git -C "$root" rev-parse --verify --quiet "$rev^{commit}") ||
     fail "REV: '$rev' is not a commit of this repository"
-else
-  ((${#cmake_args[@]} == 0)) || fail "--cmake: --programs builds nothing"
-fi
-[[ $# -gt 0 ]] || set -- --runs 2 --generations 60 --seed 1
-taskset -c "$cpu" true 2>/dev/null || fail "--cpu: this machine has no CPU $cpu"
-
-if ((${#programs[@]} == 0)); then
   command -v cmake >/dev/null || fail "cmake is missing (scripts/install-deps.sh installs it)"
 
   side="$root/build-side"
@@ -94,6 +88,7 @@ if ((${#programs[@]} == 0)); then
   this_name="work tree"
   columns=("$base_name" "$this_name")  # the name column of each run's line
 else
+  ((${#cmake_args[@]} == 0)) || fail "--cmake: --programs builds nothing"
   base_bin=${programs[0]}
   this_bin=${programs[1]}
   base_name=base
@@ -102,6 +97,7 @@ else
   echo "base: $base_bin"
   echo "this: $this_bin"
 fi
+[[ $# -gt 0 ]] || set -- --runs 2 --generations 60 --seed 1
 
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
